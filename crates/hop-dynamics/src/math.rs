@@ -1,0 +1,16 @@
+//! Scalar and vector types used across the workspace.
+
+/// The scalar type of every computation.
+pub type Real = f64;
+/// A planar vector, `(y, z)` for positions and `(vy, vz)` for velocities.
+pub type Vector2 = glam::DVec2;
+/// A 3-vector, used for apex states `(y, z, yd)`.
+pub type Vector3 = glam::DVec3;
+/// A 2x2 matrix (the velocity block of the stance map).
+pub type Matrix2 = glam::DMat2;
+
+/// Returns `true` when every argument is finite (neither NaN nor infinite).
+#[inline]
+pub fn all_finite(values: &[Real]) -> bool {
+    values.iter().all(|v| v.is_finite())
+}

@@ -1,0 +1,304 @@
+//! The terrain map and its exact free-space queries.
+
+use hop_dynamics::{Real, Vector2};
+
+use crate::{Error, Result};
+
+/// How deep a hole is, below its lower neighbour, when its floor is not given (gaps, off the map).
+pub const HOLE_DEPTH: Real = 1.0;
+
+/// What a piece of terrain offers the foot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Surface {
+    /// Flat ground: a foothold.
+    Ground,
+    /// A hole: no foothold; touching its floor is a crash.
+    Hole,
+}
+
+/// A piece as given by the user (a scenario file): `[start, end]` at `height`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PieceSpec {
+    /// Left end, m.
+    pub start: Real,
+    /// Right end, m.
+    pub end: Real,
+    /// Height of the ground (or of the hole's floor), m.
+    pub height: Real,
+    /// Ground or hole.
+    pub surface: Surface,
+}
+
+/// One flat piece of a validated terrain: `[start, end]` at `height`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    /// Left end, m (`-inf` for the region off the map on the left).
+    pub start: Real,
+    /// Right end, m (`+inf` for the region off the map on the right).
+    pub end: Real,
+    /// Height of the top (ground) or floor (hole), m.
+    pub height: Real,
+    /// Ground or hole.
+    pub surface: Surface,
+}
+
+impl Piece {
+    /// Length `end - start`.
+    #[inline]
+    pub fn length(&self) -> Real {
+        self.end - self.start
+    }
+
+    /// Centre `(start + end) / 2`.
+    #[inline]
+    pub fn centre(&self) -> Real {
+        0.5 * (self.start + self.end)
+    }
+}
+
+/// What a descending arc meets first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactKind {
+    /// The top of a ground piece: a touchdown. Holds the piece index.
+    Ground(usize),
+    /// The floor of a hole: a crash. Holds the piece index.
+    Hole(usize),
+    /// The vertical face of a higher piece: a crash. Holds the index of the piece whose face it is.
+    Wall(usize),
+    /// The ground off the map: a crash.
+    OffMap,
+    /// The arc starts below the surface: a crash.
+    Inside,
+}
+
+/// The first point where an arc meets the terrain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// Where, `(y, z)`.
+    pub point: Vector2,
+    /// What it is.
+    pub kind: ContactKind,
+}
+
+/// A validated, contiguous, piecewise flat terrain.
+///
+/// Internally the pieces are bracketed by two unbounded holes for the regions off the map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Terrain {
+    /// `[off-map left, piece 0, ..., piece n-1, off-map right]`.
+    all: Vec<Piece>,
+}
+
+impl Terrain {
+    /// Validates the given pieces (sorted, non-overlapping, positive length, finite) and fills gaps
+    /// between them with holes [`HOLE_DEPTH`] below the lower neighbour.
+    pub fn new(specs: &[PieceSpec]) -> Result<Self> {
+        if specs.is_empty() {
+            return Err(Error::Empty);
+        }
+        for (index, p) in specs.iter().enumerate() {
+            for (field, value) in [("start", p.start), ("end", p.end), ("height", p.height)] {
+                if !value.is_finite() {
+                    return Err(Error::NonFinite { index, field, value });
+                }
+            }
+            if !(p.end > p.start) {
+                return Err(Error::NonPositiveLength { index, start: p.start, end: p.end });
+            }
+            if index > 0 {
+                let prev = specs[index - 1];
+                if p.start < prev.start {
+                    return Err(Error::Unsorted { index, start: p.start, previous_start: prev.start });
+                }
+                if p.start < prev.end {
+                    return Err(Error::Overlap { index, start: p.start, previous_end: prev.end });
+                }
+            }
+        }
+        if !specs.iter().any(|p| p.surface == Surface::Ground) {
+            return Err(Error::NoGround);
+        }
+        let lowest = specs.iter().map(|p| p.height).fold(Real::INFINITY, Real::min);
+        let floor = lowest - HOLE_DEPTH;
+        let mut all = Vec::with_capacity(specs.len() * 2 + 2);
+        all.push(Piece { start: Real::NEG_INFINITY, end: specs[0].start, height: floor, surface: Surface::Hole });
+        for (index, p) in specs.iter().enumerate() {
+            if index > 0 {
+                let prev = specs[index - 1];
+                if p.start > prev.end {
+                    all.push(Piece {
+                        start: prev.end,
+                        end: p.start,
+                        height: prev.height.min(p.height) - HOLE_DEPTH,
+                        surface: Surface::Hole,
+                    });
+                }
+            }
+            all.push(Piece { start: p.start, end: p.end, height: p.height, surface: p.surface });
+        }
+        let last_end = specs[specs.len() - 1].end;
+        all.push(Piece { start: last_end, end: Real::INFINITY, height: floor, surface: Surface::Hole });
+        Ok(Self { all })
+    }
+
+    /// The same terrain with every height raised by `offset` (the virtual terrain for `offset = l0`).
+    pub fn raised(&self, offset: Real) -> Terrain {
+        let all = self.all.iter().map(|p| Piece { height: p.height + offset, ..*p }).collect();
+        Terrain { all }
+    }
+
+    /// The pieces of the map, gaps filled, in order (the off-map regions excluded).
+    #[inline]
+    pub fn pieces(&self) -> &[Piece] {
+        &self.all[1..self.all.len() - 1]
+    }
+
+    /// Horizontal extent of the map `[first start, last end]`.
+    pub fn extent(&self) -> (Real, Real) {
+        (self.all[0].end, self.all[self.all.len() - 1].start)
+    }
+
+    /// Height of the floor off the map.
+    pub fn off_map_height(&self) -> Real {
+        self.all[0].height
+    }
+
+    /// Lowest and highest height of the map's pieces.
+    pub fn height_range(&self) -> (Real, Real) {
+        self.pieces().iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.height), hi.max(p.height))
+        })
+    }
+
+    /// Internal index (into `all`) of the piece holding `y`; at a boundary the right piece.
+    fn internal_index(&self, y: Real) -> usize {
+        // First piece whose end is > y; the off-map right piece ends at +inf so this always exists.
+        let i = self.all.partition_point(|p| p.end <= y);
+        i.min(self.all.len() - 1)
+    }
+
+    /// Converts an internal index to the public one (`None` off the map).
+    fn public(&self, internal: usize) -> Option<usize> {
+        (internal > 0 && internal < self.all.len() - 1).then(|| internal - 1)
+    }
+
+    /// Index into [`Terrain::pieces`] of the piece holding `y` (at a boundary, the right one);
+    /// `None` off the map.
+    pub fn piece_index_at(&self, y: Real) -> Option<usize> {
+        self.public(self.internal_index(y))
+    }
+
+    /// Height of the surface at `y`, upper semicontinuous: at a boundary the higher neighbour.
+    pub fn height_at(&self, y: Real) -> Real {
+        let i = self.internal_index(y);
+        let p = self.all[i];
+        if y == p.start && i > 0 { p.height.max(self.all[i - 1].height) } else { p.height }
+    }
+
+    /// `(y, z)` is in free space: `z >= h(y)`.
+    #[inline]
+    pub fn is_free(&self, y: Real, z: Real) -> bool {
+        z >= self.height_at(y)
+    }
+
+    /// Highest surface over the closed interval `[min(a, b), max(a, b)]`.
+    pub fn max_height_over(&self, a: Real, b: Real) -> Real {
+        let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
+        let first = self.all.partition_point(|p| p.end < lo);
+        self.all[first..]
+            .iter()
+            .take_while(|p| p.start <= hi)
+            .map(|p| p.height)
+            .fold(Real::NEG_INFINITY, Real::max)
+    }
+
+    /// The horizontal stretch `[a, b]` at height `z` is in free space (the stance shift's path).
+    #[inline]
+    pub fn stretch_is_free(&self, a: Real, b: Real, z: Real) -> bool {
+        self.max_height_over(a, b) <= z
+    }
+
+    /// The ballistic half-arc from the apex `(y, z)` with horizontal speed `yd`, down to the level
+    /// `z_end <= z`, stays in free space (gravity `g`).
+    ///
+    /// The arc is `z(y') = z - g (y' - y)^2 / (2 yd^2)` for `y'` between `y` and
+    /// `y_end = y + yd sqrt(2 (z - z_end) / g)`; it falls monotonically towards `y_end`, so over each
+    /// piece it is lowest at the point of the piece nearest `y_end`, where it is compared to the
+    /// piece's height. Exact; `O(pieces crossed)`. For an ascent, pass the apex it reaches and
+    /// the negated speed.
+    pub fn arc_is_free(&self, y: Real, z: Real, yd: Real, z_end: Real, gravity: Real) -> bool {
+        if !(z >= z_end) {
+            return false;
+        }
+        let t_end = (2.0 * (z - z_end) / gravity).sqrt();
+        let y_end = y + yd * t_end;
+        if yd == 0.0 {
+            return self.height_at(y) <= z_end;
+        }
+        let (lo, hi) = if y <= y_end { (y, y_end) } else { (y_end, y) };
+        let first = self.all.partition_point(|p| p.end < lo);
+        for p in self.all[first..].iter().take_while(|p| p.start <= hi) {
+            if p.height <= z_end {
+                continue;
+            }
+            // Point of the piece (within the span) nearest the end of the arc.
+            let nearest = y_end.clamp(p.start.max(lo), p.end.min(hi));
+            let t = (nearest - y) / yd;
+            let arc_z = z - 0.5 * gravity * t * t;
+            if arc_z < p.height {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Where the ballistic descent from the apex `(y, z)` with horizontal speed `yd` first meets the
+    /// surface (exact, gravity `g`): the top of a ground piece (a touchdown), a hole's floor, a
+    /// wall's face, the ground off the map, or `Inside` when the apex is already below the surface.
+    pub fn first_contact(&self, y: Real, z: Real, yd: Real, gravity: Real) -> Contact {
+        let here = Vector2::new(y, z);
+        if !self.is_free(y, z) {
+            return Contact { point: here, kind: ContactKind::Inside };
+        }
+        let mut i = self.internal_index(y);
+        if yd < 0.0 && y == self.all[i].start && i > 0 {
+            i -= 1;
+        }
+        loop {
+            let p = self.all[i];
+            // Where the arc reaches this piece's height (p.height <= z is guaranteed here).
+            let reach = yd * (2.0 * (z - p.height) / gravity).sqrt();
+            let land_y = y + reach;
+            let inside = if yd >= 0.0 { land_y <= p.end } else { land_y >= p.start };
+            if inside {
+                let point = Vector2::new(land_y, p.height);
+                return Contact { point, kind: self.kind_on(i) };
+            }
+            // Cross into the next piece in the direction of travel.
+            let (edge, next) = if yd > 0.0 { (p.end, i + 1) } else { (p.start, i - 1) };
+            let t = (edge - y) / yd;
+            let arc_z = z - 0.5 * gravity * t * t;
+            let q = self.all[next];
+            if arc_z < q.height {
+                return Contact {
+                    point: Vector2::new(edge, arc_z),
+                    kind: match self.public(next) {
+                        Some(j) => ContactKind::Wall(j),
+                        None => ContactKind::OffMap,
+                    },
+                };
+            }
+            i = next;
+        }
+    }
+
+    fn kind_on(&self, internal: usize) -> ContactKind {
+        match self.public(internal) {
+            None => ContactKind::OffMap,
+            Some(j) => match self.all[internal].surface {
+                Surface::Ground => ContactKind::Ground(j),
+                Surface::Hole => ContactKind::Hole(j),
+            },
+        }
+    }
+}
