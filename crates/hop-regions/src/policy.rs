@@ -1,0 +1,463 @@
+//! A control policy of one foothold section: its domain `D` and feasible goal set `G_f`.
+//!
+//! Domain (the paper's eq. 1 with the minimum apex height of III-C), for a section `[a, b]` whose
+//! virtual surface is at `z_v`:
+//! ```text
+//! D = { (y, z, yd) : yd in R_V,  z - z_v >= h_min,  H = (z - z_v) + yd^2/(2g) in R_E,
+//!                    y_td = y + yd sqrt(2 (z - z_v) / g) in [a, b],  descent in free space }
+//! ```
+//! Feasible goal set: the apexes `X* = (y*, z*, yd*)` that the deadbeat control reaches from every
+//! state of `D` with a control in `U`, with `yd*` in the kind's outgoing range and the ascent (and
+//! the stance shift) in free space. With `s = sqrt(2 g (z* - z_v))`, `v' = (yd*, s)` and
+//! `y_lo = y* - yd* s / g`, and `S` the touchdown-velocity set of `D` (see [`TouchdownSet`]):
+//! ```text
+//! k <= k_hi  for all v in S  <=>  min_{v in S} |v - c_hi v'| >= r_hi |v'|
+//! k >= k_lo  for all v in S  <=>  max_{v in S} |v - c_lo v'| <= r_lo |v'|
+//!            c = (k_b - 1) / (2 k_b),  r = sqrt(c^2 + 1 / k_b)
+//! theta in [th_lo, th_hi]    <=>  th_lo <= atan2(vy - yd*, s + w) <= th_hi  for all (vy, w) in S
+//! dy in [dy_lo, dy_hi]       <=>  y_lo in [b + dy_lo, a + dy_hi]
+//! ```
+//! These are exact when the descent check of `D` removes no touchdown velocity from `S`
+//! ([`Policy::goal_is_exact`]); otherwise `S` is a superset of the true one and `G_f` is a subset
+//! of the true feasible goal set: still sound, slightly conservative.
+
+use hop_dynamics::map::{liftoff_position, liftoff_velocity};
+use hop_dynamics::{deadbeat, Apex, Control, ControlBounds, Interval, Params, Real, Vector2};
+use hop_terrain::Terrain;
+use rand::Rng;
+
+use crate::aabb::Aabb;
+use crate::params::Kind;
+use crate::touchdown_set::TouchdownSet;
+
+/// The planner's model of the world: hopper parameters and the *virtual* sensed terrain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    params: Params,
+    surface: Terrain,
+}
+
+impl Model {
+    /// The model of a hopper over the sensed ground (real heights; raised by `l0` here).
+    pub fn new(params: Params, sensed_ground: &Terrain) -> Self {
+        Self { params, surface: sensed_ground.raised(params.leg_length()) }
+    }
+
+    /// Hopper parameters.
+    #[inline]
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The virtual terrain (sensed ground raised by the leg length).
+    #[inline]
+    pub fn surface(&self) -> &Terrain {
+        &self.surface
+    }
+
+    /// Gravity `g`.
+    #[inline]
+    pub fn gravity(&self) -> Real {
+        self.params.gravity()
+    }
+}
+
+/// A foothold section: a stretch `[start, end]` of one ground piece.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Section {
+    /// Index of the section, counted over the whole map from the left.
+    pub index: usize,
+    /// Index of the ground piece it belongs to (into `Terrain::pieces`).
+    pub piece: usize,
+    /// Left end, m.
+    pub start: Real,
+    /// Right end, m.
+    pub end: Real,
+    /// Ground height (real, not raised), m.
+    pub height: Real,
+}
+
+impl Section {
+    /// `[start, end]`.
+    #[inline]
+    pub fn span(&self) -> Interval {
+        Interval::new(self.start, self.end)
+    }
+}
+
+/// One control policy `Phi`: a section, a kind, an energy level and the sets they define.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Policy {
+    id: usize,
+    name: String,
+    section: Section,
+    kind: Kind,
+    level: usize,
+    speed_in: Interval,
+    speed_out: Interval,
+    energy: Interval,
+    min_height: Real,
+    controls: ControlBounds,
+    /// Virtual surface height `z_v = z_g + l0`.
+    surface_height: Real,
+    touchdowns: TouchdownSet,
+    /// Allowed liftoff positions `[b + dy_lo, a + dy_hi]` (may be empty: `lo > hi`).
+    liftoff: Interval,
+    goal_exact: bool,
+    domain_box: Option<Aabb>,
+    goal_box: Option<Aabb>,
+}
+
+/// Everything that defines a policy, as generation chooses it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolicySpec {
+    /// Dense id.
+    pub id: usize,
+    /// The foothold section.
+    pub section: Section,
+    /// The kind.
+    pub kind: Kind,
+    /// Energy level index.
+    pub level: usize,
+    /// Apex speed range of the domain `R_V`, m/s.
+    pub speed_in: Interval,
+    /// Apex speed range of the goals, m/s.
+    pub speed_out: Interval,
+    /// Energy range `R_E` as equivalent height above `z_v`, m.
+    pub energy: Interval,
+    /// Minimum apex flight height `h_min` above `z_v`, m.
+    pub min_height: Real,
+    /// Allowed controls `U`.
+    pub controls: ControlBounds,
+}
+
+impl Policy {
+    /// Builds the policy and precomputes its sets over the model.
+    pub fn new(model: &Model, spec: PolicySpec) -> Self {
+        let g = model.gravity();
+        let z_v = model.params().virtual_height(spec.section.height);
+        let r = |h: Real| (2.0 * g * h.max(0.0)).sqrt();
+        let touchdowns = TouchdownSet::new(
+            spec.speed_in,
+            r(spec.min_height),
+            r(spec.energy.lo),
+            r(spec.energy.hi),
+        );
+        let liftoff = Interval::new(
+            spec.section.end + spec.controls.dy.lo,
+            spec.section.start + spec.controls.dy.hi,
+        );
+        let name = format!("s{}.{}.e{}", spec.section.index, spec.kind.name(), spec.level);
+        let mut policy = Policy {
+            id: spec.id,
+            name,
+            section: spec.section,
+            kind: spec.kind,
+            level: spec.level,
+            speed_in: spec.speed_in,
+            speed_out: spec.speed_out,
+            energy: spec.energy,
+            min_height: spec.min_height,
+            controls: spec.controls,
+            surface_height: z_v,
+            touchdowns,
+            liftoff,
+            goal_exact: true,
+            domain_box: None,
+            goal_box: None,
+        };
+        policy.domain_box = policy.compute_domain_box(g);
+        policy.goal_box = policy.compute_goal_box(g);
+        policy.goal_exact = !policy.descent_cuts_touchdowns(model);
+        policy
+    }
+
+    /// Dense id (index in the policy table).
+    #[inline]
+    pub fn id(&self) -> usize {
+        self.id
+    }
+    /// Stable readable name, `s<section>.<kind>.e<level>`.
+    #[inline]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The foothold section.
+    #[inline]
+    pub fn section(&self) -> &Section {
+        &self.section
+    }
+    /// The kind.
+    #[inline]
+    pub fn kind(&self) -> Kind {
+        self.kind
+    }
+    /// Energy level index.
+    #[inline]
+    pub fn level(&self) -> usize {
+        self.level
+    }
+    /// Apex speed range of the domain `R_V`.
+    #[inline]
+    pub fn speed_in(&self) -> Interval {
+        self.speed_in
+    }
+    /// Apex speed range of the goals.
+    #[inline]
+    pub fn speed_out(&self) -> Interval {
+        self.speed_out
+    }
+    /// Energy range `R_E`, as equivalent height above the virtual surface, m.
+    #[inline]
+    pub fn energy(&self) -> Interval {
+        self.energy
+    }
+    /// Minimum apex flight height `h_min` above the virtual surface, m.
+    #[inline]
+    pub fn min_height(&self) -> Real {
+        self.min_height
+    }
+    /// Allowed controls `U`.
+    #[inline]
+    pub fn controls(&self) -> &ControlBounds {
+        &self.controls
+    }
+    /// Height of the virtual surface `z_v`.
+    #[inline]
+    pub fn surface_height(&self) -> Real {
+        self.surface_height
+    }
+    /// Allowed liftoff positions `[b + dy_lo, a + dy_hi]`; `None` when empty.
+    #[inline]
+    pub fn liftoff_range(&self) -> Option<Interval> {
+        (self.liftoff.lo <= self.liftoff.hi).then_some(self.liftoff)
+    }
+    /// `true` when `G_f` is the exact feasible goal set (see the module docs).
+    #[inline]
+    pub fn goal_is_exact(&self) -> bool {
+        self.goal_exact
+    }
+    /// A box holding the domain; `None` when the domain is empty.
+    #[inline]
+    pub fn domain_box(&self) -> Option<Aabb> {
+        self.domain_box
+    }
+    /// A box holding the feasible goal set; `None` when it is provably empty.
+    #[inline]
+    pub fn goal_box(&self) -> Option<Aabb> {
+        self.goal_box
+    }
+    /// The touchdown-velocity set of the domain.
+    #[inline]
+    pub fn touchdowns(&self) -> &TouchdownSet {
+        &self.touchdowns
+    }
+
+    /// Exact test of `x in D`.
+    pub fn domain_contains(&self, model: &Model, x: &Apex) -> bool {
+        if !x.is_finite() || !self.speed_in.contains(x.yd) {
+            return false;
+        }
+        let g = model.gravity();
+        let h = x.z - self.surface_height;
+        if !(h >= self.min_height) {
+            return false;
+        }
+        let equivalent_height = h + x.yd * x.yd / (2.0 * g);
+        if !self.energy.contains(equivalent_height) {
+            return false;
+        }
+        let touchdown_y = x.y + x.yd * (2.0 * h / g).sqrt();
+        if !self.section.span().contains(touchdown_y) {
+            return false;
+        }
+        model.surface().arc_is_free(x.y, x.z, x.yd, self.surface_height, g)
+    }
+
+    /// Exact test of `x in G_f`.
+    pub fn goal_contains(&self, model: &Model, x: &Apex) -> bool {
+        if !x.is_finite() || !self.speed_out.contains(x.yd) || self.touchdowns.is_empty() {
+            return false;
+        }
+        let params = model.params();
+        let Some(liftoff_v) = liftoff_velocity(params, x, self.surface_height) else {
+            return false;
+        };
+        let liftoff_y = liftoff_position(params, x, liftoff_v);
+        if !self.liftoff.contains(liftoff_y) {
+            return false;
+        }
+        if !self.velocity_feasible(liftoff_v) {
+            return false;
+        }
+        let section = self.section.span();
+        let surface = model.surface();
+        surface.stretch_is_free(
+            section.lo.min(liftoff_y),
+            section.hi.max(liftoff_y),
+            self.surface_height,
+        ) && surface.arc_is_free(x.y, x.z, -x.yd, self.surface_height, model.gravity())
+    }
+
+    /// The liftoff velocity `v' = (yd*, s)` is reached from every touchdown velocity of `S` with
+    /// `k` and `theta` in `U`.
+    fn velocity_feasible(&self, liftoff_v: Vector2) -> bool {
+        let s = &self.touchdowns;
+        let speed = liftoff_v.length();
+        // Disc centres c v' in (vy, w) coordinates: w = -vz.
+        let centre = |c: Real| Vector2::new(c * liftoff_v.x, -c * liftoff_v.y);
+        let k = self.controls.k;
+        let (c_hi, r_hi) = disc(k.hi);
+        if s.min_distance(centre(c_hi)) < r_hi * speed {
+            return false;
+        }
+        let (c_lo, r_lo) = disc(k.lo);
+        if s.max_distance(centre(c_lo)) > r_lo * speed {
+            return false;
+        }
+        let theta = self.controls.theta;
+        let limit = std::f64::consts::FRAC_PI_2;
+        // tan(theta) = (vy - yd*) / (s + w): theta <= th_hi <=> vy - t w <= yd* + t s.
+        if theta.hi < limit {
+            let t = theta.hi.tan();
+            if s.max_linear(Vector2::new(1.0, -t)) > liftoff_v.x + t * liftoff_v.y {
+                return false;
+            }
+        }
+        if theta.lo > -limit {
+            let t = theta.lo.tan();
+            if s.min_linear(Vector2::new(1.0, -t)) < liftoff_v.x + t * liftoff_v.y {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// The deadbeat control from `x` to `goal` over this policy's surface.
+    #[inline]
+    pub fn control(&self, model: &Model, x: &Apex, goal: &Apex) -> Option<Control> {
+        deadbeat(model.params(), x, goal, self.surface_height)
+    }
+
+    /// How deep `x` lies inside `D`, in `(0, 0.5]` inside (`<= 0` outside): the smallest slack of
+    /// the domain's interval constraints, each normalised by the width of its interval
+    /// (speed in `R_V`, equivalent height in `R_E`, flight height over `[h_min, max R_E]`,
+    /// touchdown point on the section).
+    pub fn domain_depth(&self, model: &Model, x: &Apex) -> Real {
+        let g = model.gravity();
+        let h = x.z - self.surface_height;
+        if h < 0.0 {
+            return h;
+        }
+        let touchdown_y = x.y + x.yd * (2.0 * h / g).sqrt();
+        let equivalent_height = h + x.yd * x.yd / (2.0 * g);
+        let heights = Interval::new(self.min_height, self.energy.hi.max(self.min_height));
+        let mut depth = self
+            .energy
+            .normalised_depth(equivalent_height)
+            .min(heights.normalised_depth(h).min(0.5))
+            .min(self.section.span().normalised_depth(touchdown_y));
+        // A zero-width speed range (never generated) would make every depth 0.
+        if self.speed_in.width() > 0.0 {
+            depth = depth.min(self.speed_in.normalised_depth(x.yd));
+        }
+        depth
+    }
+
+    /// A state drawn uniformly from `D` by rejection in its box; `None` after `tries` misses.
+    pub fn sample_domain<R: Rng + ?Sized>(&self, model: &Model, rng: &mut R, tries: usize) -> Option<Apex> {
+        let b = self.domain_box?;
+        (0..tries).map(|_| b.at([rng.random(), rng.random(), rng.random()])).find(|x| self.domain_contains(model, x))
+    }
+
+    /// A goal drawn uniformly from `G_f` by rejection in its box; `None` after `tries` misses.
+    pub fn sample_goal<R: Rng + ?Sized>(&self, model: &Model, rng: &mut R, tries: usize) -> Option<Apex> {
+        let b = self.goal_box?;
+        (0..tries).map(|_| b.at([rng.random(), rng.random(), rng.random()])).find(|x| self.goal_contains(model, x))
+    }
+
+    fn compute_domain_box(&self, g: Real) -> Option<Aabb> {
+        let vy = self.touchdowns.speed_range()?;
+        let w = self.touchdowns.downward_speed_range()?;
+        // y = y_td - vy w / g; vy w over S lies in the product of the two ranges.
+        let products = [vy.lo * w.lo, vy.lo * w.hi, vy.hi * w.lo, vy.hi * w.hi];
+        let (p_lo, p_hi) = min_max(&products);
+        Some(Aabb {
+            y: Interval::new(self.section.start - p_hi / g, self.section.end - p_lo / g),
+            z: Interval::new(
+                self.surface_height + w.lo * w.lo / (2.0 * g),
+                self.surface_height + w.hi * w.hi / (2.0 * g),
+            ),
+            yd: vy,
+        })
+    }
+
+    /// A box holding `G_f`, from necessary conditions only: `|v'| <= max(1, k_hi) min |v|` and
+    /// `|v'| >= min(1, k_lo) max |v|` (the tangential part is kept, the normal part scaled by k).
+    fn compute_goal_box(&self, g: Real) -> Option<Aabb> {
+        let norms = self.touchdowns.norm_range()?;
+        let liftoff = self.liftoff_range()?;
+        let k = self.controls.k;
+        let out = self.speed_out;
+        let out_max2 = out.lo.abs().max(out.hi.abs()).powi(2);
+        let s_hi = k.hi.max(1.0) * norms.lo;
+        let s_lo = ((k.lo.min(1.0) * norms.hi).powi(2) - out_max2).max(0.0).sqrt();
+        if s_lo > s_hi {
+            return None;
+        }
+        let products = [out.lo * s_lo, out.lo * s_hi, out.hi * s_lo, out.hi * s_hi];
+        let (p_lo, p_hi) = min_max(&products);
+        Some(Aabb {
+            y: Interval::new(liftoff.lo + p_lo / g, liftoff.hi + p_hi / g),
+            z: Interval::new(
+                self.surface_height + s_lo * s_lo / (2.0 * g),
+                self.surface_height + s_hi * s_hi / (2.0 * g),
+            ),
+            yd: out,
+        })
+    }
+
+    /// Whether the descent check removes touchdown velocities from `S` (then `G_f` is computed
+    /// over a superset of the domain's velocities). Checked on a grid of `S` with the touchdown
+    /// at the section end that gives the descent the most room.
+    fn descent_cuts_touchdowns(&self, model: &Model) -> bool {
+        let (Some(vy), Some(w)) = (self.touchdowns.speed_range(), self.touchdowns.downward_speed_range()) else {
+            return false;
+        };
+        let g = model.gravity();
+        const N: usize = 48;
+        for i in 0..=N {
+            for j in 0..=N {
+                let v = Vector2::new(vy.lerp(i as Real / N as Real), w.lerp(j as Real / N as Real));
+                if !self.touchdowns.contains(v) || v.x == 0.0 {
+                    continue;
+                }
+                let touchdown_y = if v.x > 0.0 { self.section.end } else { self.section.start };
+                let t_fall = v.y / g;
+                let apex_y = touchdown_y - v.x * t_fall;
+                let apex_z = self.surface_height + v.y * v.y / (2.0 * g);
+                if !model.surface().arc_is_free(apex_y, apex_z, v.x, self.surface_height, g) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+/// Centre factor and radius factor of the disc for the gain bound `k_b`:
+/// `c = (k_b - 1) / (2 k_b)`, `r = sqrt(c^2 + 1 / k_b)`.
+#[inline]
+fn disc(k_bound: Real) -> (Real, Real) {
+    let c = (k_bound - 1.0) / (2.0 * k_bound);
+    (c, (c * c + 1.0 / k_bound).sqrt())
+}
+
+fn min_max(values: &[Real]) -> (Real, Real) {
+    values.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)))
+}
+
+/// The apex reached by the hopper's model from `x` under `u` over the policy's surface.
+pub fn model_step(params: &Params, policy: &Policy, x: &Apex, u: &Control) -> Option<Apex> {
+    hop_dynamics::return_map(params, x, u, policy.surface_height())
+}

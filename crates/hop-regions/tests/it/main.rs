@@ -1,0 +1,6 @@
+//! Integration tests of the policy regions.
+
+mod common;
+mod generation;
+mod geometry;
+mod tightness;
