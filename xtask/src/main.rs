@@ -1,12 +1,41 @@
-//! `cargo xtask`: a thin shell over the library crates.
-use clap::Parser;
+//! `cargo xtask`: a thin shell over the library crates. One module per subcommand.
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use tracing_subscriber::EnvFilter;
+
+mod check;
 
 /// Reactive footstep planning for a planar spring-mass hopper.
 #[derive(Debug, Parser)]
 #[command(name = "cargo xtask", version)]
-enum Cmd {}
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
 
-fn main() -> anyhow::Result<()> {
-    let _cmd = Cmd::parse();
-    Ok(())
+#[derive(Debug, Subcommand)]
+enum Cmd {
+    /// Parse and validate scenario files; report every problem of every file.
+    Check(check::Args),
+}
+
+fn main() -> ExitCode {
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("warn"));
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .init();
+
+    let cli = Cli::parse();
+    let result = match cli.cmd {
+        Cmd::Check(args) => check::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
 }

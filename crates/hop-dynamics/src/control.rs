@@ -74,7 +74,10 @@ impl Interval {
     /// Smallest interval holding both.
     #[inline]
     pub fn hull(&self, other: &Interval) -> Interval {
-        Interval { lo: self.lo.min(other.lo), hi: self.hi.max(other.hi) }
+        Interval {
+            lo: self.lo.min(other.lo),
+            hi: self.hi.max(other.hi),
+        }
     }
 
     /// Slack of `x` inside the interval, normalised by its width: `min(x - lo, hi - x) / width`
@@ -106,7 +109,11 @@ impl Control {
     }
 
     /// The symmetric hop in place: `k = 1, theta = 0, dy = 0`.
-    pub const SYMMETRIC: Control = Control { k: 1.0, theta: 0.0, dy: 0.0 };
+    pub const SYMMETRIC: Control = Control {
+        k: 1.0,
+        theta: 0.0,
+        dy: 0.0,
+    };
 
     /// `true` when all three inputs are finite.
     #[inline]

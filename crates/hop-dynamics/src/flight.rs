@@ -58,7 +58,7 @@ pub fn touchdown(params: &Params, apex: &Apex, z_v: Real) -> Option<Touchdown> {
 #[inline]
 pub fn apex_after(params: &Params, liftoff: &Liftoff) -> Option<Apex> {
     let s = liftoff.velocity.y;
-    if !(s > 0.0) {
+    if s.is_nan() || s <= 0.0 {
         return None;
     }
     let g = params.gravity();
@@ -72,5 +72,8 @@ pub fn apex_after(params: &Params, liftoff: &Liftoff) -> Option<Apex> {
 /// Position `(y, z)` at time `t` after the apex on the ballistic arc (any sign of `t`).
 #[inline]
 pub fn position_after_apex(params: &Params, apex: &Apex, t: Real) -> Vector2 {
-    Vector2::new(apex.y + apex.yd * t, apex.z - 0.5 * params.gravity() * t * t)
+    Vector2::new(
+        apex.y + apex.yd * t,
+        apex.z - 0.5 * params.gravity() * t * t,
+    )
 }

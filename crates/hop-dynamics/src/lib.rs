@@ -8,7 +8,10 @@
 //! Frames and conventions: `y` is horizontal (east positive), `z` is vertical (up positive,
 //! absolute, metres). An apex state is `X = (y, z, yd)` with zero vertical speed. Velocities are
 //! `(vy, vz)`; at touchdown `vz < 0`.
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 pub mod control;
 pub mod error;

@@ -9,7 +9,7 @@
 //! dy  = (y* - yd* s / g) - y_td
 //! ```
 
-use crate::flight::{apex_after, touchdown, Liftoff};
+use crate::flight::{Liftoff, apex_after, touchdown};
 use crate::stance::stance;
 use crate::{Apex, Control, Params, Real, Vector2};
 
@@ -37,7 +37,11 @@ pub fn liftoff_position(params: &Params, goal: &Apex, liftoff_velocity: Vector2)
 /// The liftoff event that reaches `goal` from the surface `z_v`.
 pub fn liftoff_for(params: &Params, goal: &Apex, z_v: Real) -> Option<Liftoff> {
     let velocity = liftoff_velocity(params, goal, z_v)?;
-    Some(Liftoff { y: liftoff_position(params, goal, velocity), z: z_v, velocity })
+    Some(Liftoff {
+        y: liftoff_position(params, goal, velocity),
+        z: z_v,
+        velocity,
+    })
 }
 
 /// Gain and angle `(k, theta)` that turn touchdown velocity `v` into liftoff velocity `v'`.
@@ -51,7 +55,7 @@ pub fn bounce_for(touchdown_velocity: Vector2, liftoff_velocity: Vector2) -> Opt
     }
     let theta = (-(vp.x - v.x)).atan2(vp.y - v.y);
     let denom = v.length_squared() - v.dot(vp);
-    if !(denom > 0.0) {
+    if denom.is_nan() || denom <= 0.0 {
         return None;
     }
     let k = (vp.length_squared() - v.dot(vp)) / denom;
@@ -65,5 +69,9 @@ pub fn deadbeat(params: &Params, apex: &Apex, goal: &Apex, z_v: Real) -> Option<
     let td = touchdown(params, apex, z_v)?;
     let lo = liftoff_for(params, goal, z_v)?;
     let (k, theta) = bounce_for(td.velocity, lo.velocity)?;
-    Some(Control { k, theta, dy: lo.y - td.y })
+    Some(Control {
+        k,
+        theta,
+        dy: lo.y - td.y,
+    })
 }

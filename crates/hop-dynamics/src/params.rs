@@ -13,12 +13,20 @@ pub struct Params {
 impl Params {
     /// Builds validated parameters: every value finite and strictly positive.
     pub fn new(mass: Real, gravity: Real, leg_length: Real) -> Result<Self> {
-        for (field, value) in [("mass", mass), ("gravity", gravity), ("leg_length", leg_length)] {
+        for (field, value) in [
+            ("mass", mass),
+            ("gravity", gravity),
+            ("leg_length", leg_length),
+        ] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(Error::InvalidParameter { field, value });
             }
         }
-        Ok(Self { mass, gravity, leg_length })
+        Ok(Self {
+            mass,
+            gravity,
+            leg_length,
+        })
     }
 
     /// Mass `m` in kg.
@@ -49,6 +57,10 @@ impl Params {
 impl Default for Params {
     /// 1 kg, 9.81 m/s^2, 0.4 m leg (the defaults the scenarios use).
     fn default() -> Self {
-        Self { mass: 1.0, gravity: 9.81, leg_length: 0.4 }
+        Self {
+            mass: 1.0,
+            gravity: 9.81,
+            leg_length: 0.4,
+        }
     }
 }

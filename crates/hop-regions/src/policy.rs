@@ -299,6 +299,18 @@ impl Policy {
         ) && surface.arc_is_free(x.y, x.z, -x.yd, self.surface_height, model.gravity())
     }
 
+    /// The part of `x in G_f` that depends on the goal's speed and height only: `yd*` in the
+    /// outgoing range and `v' = (yd*, s)` reached from every touchdown velocity of `D` within `U`.
+    /// Necessary for `goal_contains`; the position conditions come on top.
+    pub fn goal_velocity_contains(&self, model: &Model, yd: Real, z: Real) -> bool {
+        if !self.speed_out.contains(yd) || self.touchdowns.is_empty() {
+            return false;
+        }
+        let probe = Apex::new(0.0, z, yd);
+        liftoff_velocity(model.params(), &probe, self.surface_height)
+            .is_some_and(|v| self.velocity_feasible(v))
+    }
+
     /// The liftoff velocity `v' = (yd*, s)` is reached from every touchdown velocity of `S` with
     /// `k` and `theta` in `U`.
     fn velocity_feasible(&self, liftoff_v: Vector2) -> bool {

@@ -18,31 +18,35 @@ use hop_dynamics::{Interval, Real, Vector2};
 enum Edge {
     /// Straight segment from `a` to `b`.
     Segment(Vector2, Vector2),
-    /// Arc of the circle of radius `r` about the origin, polar angles `[phi_lo, phi_hi]` in `[0, pi]`.
-    Arc { r: Real, phi_lo: Real, phi_hi: Real },
+    /// Arc of the circle of radius `r` about the origin, counter-clockwise from the unit
+    /// direction `from` to the unit direction `to`, both in the upper half plane (span <= pi).
+    Arc { r: Real, from: Vector2, to: Vector2 },
 }
 
 impl Edge {
     fn arc_between(r: Real, vy_a: Real, vy_b: Real) -> Edge {
-        // Angle decreases as vy grows on the upper half circle.
-        let phi = |vy: Real| (vy / r).clamp(-1.0, 1.0).acos();
-        let (p, q) = (phi(vy_a), phi(vy_b));
-        Edge::Arc { r, phi_lo: p.min(q), phi_hi: p.max(q) }
+        // On the upper half circle the polar angle falls as vy grows: start from the larger vy.
+        let dir = |vy: Real| {
+            let c = (vy / r).clamp(-1.0, 1.0);
+            Vector2::new(c, (1.0 - c * c).max(0.0).sqrt())
+        };
+        let (hi, lo) = if vy_a >= vy_b { (vy_a, vy_b) } else { (vy_b, vy_a) };
+        Edge::Arc { r, from: dir(hi), to: dir(lo) }
     }
 
     fn endpoints(&self) -> [Vector2; 2] {
         match *self {
             Edge::Segment(a, b) => [a, b],
-            Edge::Arc { r, phi_lo, phi_hi } => {
-                [Vector2::from_angle(phi_lo) * r, Vector2::from_angle(phi_hi) * r]
-            }
+            Edge::Arc { r, from, to } => [from * r, to * r],
         }
     }
 
-    fn holds_angle(&self, phi: Real) -> bool {
+    /// The direction `d` (any length) points into the arc's angular range.
+    #[inline]
+    fn holds_direction(&self, d: Vector2) -> bool {
         match *self {
             Edge::Segment(..) => false,
-            Edge::Arc { phi_lo, phi_hi, .. } => phi_lo <= phi && phi <= phi_hi,
+            Edge::Arc { from, to, .. } => from.perp_dot(d) >= 0.0 && d.perp_dot(to) >= 0.0,
         }
     }
 
@@ -56,10 +60,10 @@ impl Edge {
             }
             Edge::Arc { r, .. } => {
                 let norm = p.length();
-                if norm > 0.0 && self.holds_angle(p.y.atan2(p.x)) {
-                    (norm - r).abs()
-                } else if norm == 0.0 {
+                if norm == 0.0 {
                     r
+                } else if self.holds_direction(p) {
+                    (norm - r).abs()
                 } else {
                     let [a, b] = self.endpoints();
                     (a - p).length().min((b - p).length())
@@ -73,11 +77,9 @@ impl Edge {
         let ends = (a - p).length().max((b - p).length());
         match *self {
             Edge::Segment(..) => ends,
-            Edge::Arc { r, .. } => {
-                let norm = p.length();
-                // The farthest point of the full circle is opposite to p.
-                if norm > 0.0 && self.holds_angle((-p.y).atan2(-p.x)) { norm + r } else { ends }
-            }
+            // The farthest point of the full circle is opposite to p.
+            Edge::Arc { r, .. } if p != Vector2::ZERO && self.holds_direction(-p) => p.length() + r,
+            Edge::Arc { .. } => ends,
         }
     }
 
@@ -86,13 +88,8 @@ impl Edge {
         let ends = a.dot(l).max(b.dot(l));
         match *self {
             Edge::Segment(..) => ends,
-            Edge::Arc { r, .. } => {
-                if l.length_squared() > 0.0 && self.holds_angle(l.y.atan2(l.x)) {
-                    r * l.length()
-                } else {
-                    ends
-                }
-            }
+            Edge::Arc { r, .. } if l != Vector2::ZERO && self.holds_direction(l) => r * l.length(),
+            Edge::Arc { .. } => ends,
         }
     }
 }

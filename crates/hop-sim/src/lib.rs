@@ -1,6 +1,32 @@
 //! Apex-to-apex simulator of the simplified hopper on the *actual* terrain.
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+//!
+//! The body flies under gravity and a horizontal wind force, integrated numerically (RK4) with
+//! exact event location against the virtual terrain (the ground raised by the leg rest length
+//! `l0`), and bounces with the instantaneous stance map of `hop-dynamics` using the control chosen
+//! by a [`Controller`] from a noisy measurement of the apex, perturbed by actuation error. Every
+//! random draw comes from the run's seed, one independent stream per disturbance.
+//!
+//! Frames: `y` horizontal (east positive), `z` vertical (up, absolute), time `t` absolute from the
+//! start apex at `t = 0`.
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 mod config;
+mod controller;
+mod error;
+mod flight;
+mod random;
+mod run;
+mod sim;
 
-pub use config::{ActuationError, Disturbances, MeasurementNoise, SimConfig, Tolerance, Wind};
+pub use config::{
+    ActuationError, Disturbances, MAX_GUST_COMPONENTS, MeasurementNoise, SimConfig, Tolerance, Wind,
+};
+pub use controller::{Command, Controller, FnController, ReplayController};
+pub use error::{Error, Result};
+pub use flight::{MAX_FLIGHT_STEPS, PATH_SAMPLE_INTERVAL};
+pub use random::WindForce;
+pub use run::{ApexRecord, CrashCause, Outcome, Run};
+pub use sim::simulate;

@@ -32,7 +32,9 @@ pub enum Error {
         end: Real,
     },
     /// A piece starts before the previous one starts.
-    #[error("piece {index}: pieces must be sorted by start, but start {start} comes after {previous_start}")]
+    #[error(
+        "piece {index}: pieces must be sorted by start, but start {start} comes after {previous_start}"
+    )]
     Unsorted {
         /// Index of the piece in the given list.
         index: usize,
@@ -42,7 +44,9 @@ pub enum Error {
         previous_start: Real,
     },
     /// A piece starts before the previous one ends.
-    #[error("piece {index}: overlaps the previous piece (starts at {start}, previous ends at {previous_end})")]
+    #[error(
+        "piece {index}: overlaps the previous piece (starts at {start}, previous ends at {previous_end})"
+    )]
     Overlap {
         /// Index of the piece in the given list.
         index: usize,

@@ -10,7 +10,10 @@
 //! - Free space is `z >= h(y)` where `h` is the virtual height, upper semicontinuous at walls (at a
 //!   boundary it takes the higher neighbour): touching a surface is allowed, going below is not.
 //! - The crate knows nothing of policies or controllers: it answers geometric questions only.
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 mod error;
 mod terrain;

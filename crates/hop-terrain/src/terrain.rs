@@ -99,29 +99,54 @@ impl Terrain {
         for (index, p) in specs.iter().enumerate() {
             for (field, value) in [("start", p.start), ("end", p.end), ("height", p.height)] {
                 if !value.is_finite() {
-                    return Err(Error::NonFinite { index, field, value });
+                    return Err(Error::NonFinite {
+                        index,
+                        field,
+                        value,
+                    });
                 }
             }
-            if !(p.end > p.start) {
-                return Err(Error::NonPositiveLength { index, start: p.start, end: p.end });
+            // Both ends are finite here, so `<=` is the negation of `>`.
+            if p.end <= p.start {
+                return Err(Error::NonPositiveLength {
+                    index,
+                    start: p.start,
+                    end: p.end,
+                });
             }
             if index > 0 {
                 let prev = specs[index - 1];
                 if p.start < prev.start {
-                    return Err(Error::Unsorted { index, start: p.start, previous_start: prev.start });
+                    return Err(Error::Unsorted {
+                        index,
+                        start: p.start,
+                        previous_start: prev.start,
+                    });
                 }
                 if p.start < prev.end {
-                    return Err(Error::Overlap { index, start: p.start, previous_end: prev.end });
+                    return Err(Error::Overlap {
+                        index,
+                        start: p.start,
+                        previous_end: prev.end,
+                    });
                 }
             }
         }
         if !specs.iter().any(|p| p.surface == Surface::Ground) {
             return Err(Error::NoGround);
         }
-        let lowest = specs.iter().map(|p| p.height).fold(Real::INFINITY, Real::min);
+        let lowest = specs
+            .iter()
+            .map(|p| p.height)
+            .fold(Real::INFINITY, Real::min);
         let floor = lowest - HOLE_DEPTH;
         let mut all = Vec::with_capacity(specs.len() * 2 + 2);
-        all.push(Piece { start: Real::NEG_INFINITY, end: specs[0].start, height: floor, surface: Surface::Hole });
+        all.push(Piece {
+            start: Real::NEG_INFINITY,
+            end: specs[0].start,
+            height: floor,
+            surface: Surface::Hole,
+        });
         for (index, p) in specs.iter().enumerate() {
             if index > 0 {
                 let prev = specs[index - 1];
@@ -134,16 +159,33 @@ impl Terrain {
                     });
                 }
             }
-            all.push(Piece { start: p.start, end: p.end, height: p.height, surface: p.surface });
+            all.push(Piece {
+                start: p.start,
+                end: p.end,
+                height: p.height,
+                surface: p.surface,
+            });
         }
         let last_end = specs[specs.len() - 1].end;
-        all.push(Piece { start: last_end, end: Real::INFINITY, height: floor, surface: Surface::Hole });
+        all.push(Piece {
+            start: last_end,
+            end: Real::INFINITY,
+            height: floor,
+            surface: Surface::Hole,
+        });
         Ok(Self { all })
     }
 
     /// The same terrain with every height raised by `offset` (the virtual terrain for `offset = l0`).
     pub fn raised(&self, offset: Real) -> Terrain {
-        let all = self.all.iter().map(|p| Piece { height: p.height + offset, ..*p }).collect();
+        let all = self
+            .all
+            .iter()
+            .map(|p| Piece {
+                height: p.height + offset,
+                ..*p
+            })
+            .collect();
         Terrain { all }
     }
 
@@ -165,9 +207,11 @@ impl Terrain {
 
     /// Lowest and highest height of the map's pieces.
     pub fn height_range(&self) -> (Real, Real) {
-        self.pieces().iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p.height), hi.max(p.height))
-        })
+        self.pieces()
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.height), hi.max(p.height))
+            })
     }
 
     /// Internal index (into `all`) of the piece holding `y`; at a boundary the right piece.
@@ -192,7 +236,11 @@ impl Terrain {
     pub fn height_at(&self, y: Real) -> Real {
         let i = self.internal_index(y);
         let p = self.all[i];
-        if y == p.start && i > 0 { p.height.max(self.all[i - 1].height) } else { p.height }
+        if y == p.start && i > 0 {
+            p.height.max(self.all[i - 1].height)
+        } else {
+            p.height
+        }
     }
 
     /// `(y, z)` is in free space: `z >= h(y)`.
@@ -226,8 +274,13 @@ impl Terrain {
     /// piece it is lowest at the point of the piece nearest `y_end`, where it is compared to the
     /// piece's height. Exact; `O(pieces crossed)`. For an ascent, pass the apex it reaches and
     /// the negated speed.
+    ///
+    /// Non-finite inputs or a gravity that is not finite and positive give `false`.
     pub fn arc_is_free(&self, y: Real, z: Real, yd: Real, z_end: Real, gravity: Real) -> bool {
-        if !(z >= z_end) {
+        if !(z >= z_end
+            && hop_dynamics::math::all_finite(&[y, z, yd, z_end])
+            && valid_gravity(gravity))
+        {
             return false;
         }
         let t_end = (2.0 * (z - z_end) / gravity).sqrt();
@@ -254,14 +307,24 @@ impl Terrain {
 
     /// Where the ballistic descent from the apex `(y, z)` with horizontal speed `yd` first meets the
     /// surface (exact, gravity `g`): the top of a ground piece (a touchdown), a hole's floor, a
-    /// wall's face, the ground off the map, or `Inside` when the apex is already below the surface.
+    /// wall's face, the ground off the map, or `Inside` when the apex is already below the surface
+    /// (also the answer for non-finite inputs or a gravity that is not finite and positive).
     pub fn first_contact(&self, y: Real, z: Real, yd: Real, gravity: Real) -> Contact {
         let here = Vector2::new(y, z);
-        if !self.is_free(y, z) {
-            return Contact { point: here, kind: ContactKind::Inside };
+        let valid = hop_dynamics::math::all_finite(&[y, z, yd]) && valid_gravity(gravity);
+        if !valid || !self.is_free(y, z) {
+            return Contact {
+                point: here,
+                kind: ContactKind::Inside,
+            };
         }
         let mut i = self.internal_index(y);
-        if yd < 0.0 && y == self.all[i].start && i > 0 {
+        // At a boundary: travelling left the arc is over the left piece; falling straight down
+        // (`yd = 0`) it meets the higher of the two (the surface is upper semicontinuous).
+        if y == self.all[i].start
+            && i > 0
+            && (yd < 0.0 || (yd == 0.0 && self.all[i - 1].height > self.all[i].height))
+        {
             i -= 1;
         }
         loop {
@@ -269,13 +332,24 @@ impl Terrain {
             // Where the arc reaches this piece's height (p.height <= z is guaranteed here).
             let reach = yd * (2.0 * (z - p.height) / gravity).sqrt();
             let land_y = y + reach;
-            let inside = if yd >= 0.0 { land_y <= p.end } else { land_y >= p.start };
+            let inside = if yd >= 0.0 {
+                land_y <= p.end
+            } else {
+                land_y >= p.start
+            };
             if inside {
                 let point = Vector2::new(land_y, p.height);
-                return Contact { point, kind: self.kind_on(i) };
+                return Contact {
+                    point,
+                    kind: self.kind_on(i),
+                };
             }
             // Cross into the next piece in the direction of travel.
-            let (edge, next) = if yd > 0.0 { (p.end, i + 1) } else { (p.start, i - 1) };
+            let (edge, next) = if yd > 0.0 {
+                (p.end, i + 1)
+            } else {
+                (p.start, i - 1)
+            };
             let t = (edge - y) / yd;
             let arc_z = z - 0.5 * gravity * t * t;
             let q = self.all[next];
@@ -301,4 +375,10 @@ impl Terrain {
             },
         }
     }
+}
+
+/// `gravity` is finite and positive (the arc queries divide by it).
+#[inline]
+fn valid_gravity(gravity: Real) -> bool {
+    gravity.is_finite() && gravity > 0.0
 }

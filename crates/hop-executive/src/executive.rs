@@ -1,0 +1,134 @@
+//! Prioritised inclusion test and deadbeat control.
+
+use hop_dynamics::{Apex, Control, Real};
+use hop_planner::Plan;
+use hop_regions::{Model, Policy};
+use hop_sim::{Command, Controller};
+
+/// Instances binned by apex position, each bin in priority order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DomainIndex {
+    origin: Real,
+    bin_width: Real,
+    /// Policy ids per bin, by increasing priority.
+    bins: Vec<Vec<usize>>,
+}
+
+impl DomainIndex {
+    /// Bins of `bin_width` metres over the domain boxes of the plan's instances.
+    pub fn new(policies: &[Policy], plan: &Plan, bin_width: Real) -> Self {
+        let boxes: Vec<_> = plan
+            .order()
+            .iter()
+            .filter_map(|&id| policies.get(id).and_then(|p| p.domain_box()).map(|b| (id, b)))
+            .collect();
+        let lo = boxes.iter().map(|(_, b)| b.y.lo).fold(Real::INFINITY, Real::min);
+        let hi = boxes.iter().map(|(_, b)| b.y.hi).fold(Real::NEG_INFINITY, Real::max);
+        let bin_width = if bin_width.is_finite() && bin_width > 0.0 { bin_width } else { 0.25 };
+        if !(lo.is_finite() && hi.is_finite()) {
+            return Self { origin: 0.0, bin_width, bins: Vec::new() };
+        }
+        let count = (((hi - lo) / bin_width).floor() as usize) + 1;
+        let mut bins = vec![Vec::new(); count];
+        // `plan.order()` is by priority, so pushing in that order keeps every bin sorted.
+        for (id, b) in &boxes {
+            let first = ((b.y.lo - lo) / bin_width).floor() as usize;
+            let last = (((b.y.hi - lo) / bin_width).floor() as usize).min(count - 1);
+            for bin in &mut bins[first..=last] {
+                bin.push(*id);
+            }
+        }
+        Self { origin: lo, bin_width, bins }
+    }
+
+    /// The candidates for a state at `y`, by increasing priority.
+    pub fn candidates(&self, y: Real) -> &[usize] {
+        let t = (y - self.origin) / self.bin_width;
+        if !(t >= 0.0) {
+            return &[];
+        }
+        self.bins.get(t.floor() as usize).map_or(&[], Vec::as_slice)
+    }
+
+    /// Number of bins.
+    pub fn len(&self) -> usize {
+        self.bins.len()
+    }
+
+    /// `true` without bins (no instance).
+    pub fn is_empty(&self) -> bool {
+        self.bins.is_empty()
+    }
+}
+
+/// What the executive chose at one apex.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decision {
+    /// The policy whose instance runs.
+    pub policy: usize,
+    /// Its goal point.
+    pub goal: Apex,
+    /// Its priority.
+    pub priority: Real,
+    /// The deadbeat control to the goal point.
+    pub control: Control,
+}
+
+/// The reactive controller deployed from a plan.
+#[derive(Debug)]
+pub struct Executive<'a> {
+    model: &'a Model,
+    policies: &'a [Policy],
+    plan: &'a Plan,
+    index: DomainIndex,
+    decisions: Vec<Option<Decision>>,
+}
+
+impl<'a> Executive<'a> {
+    /// Deploys `plan` (made over `policies` and `model`).
+    pub fn new(model: &'a Model, policies: &'a [Policy], plan: &'a Plan) -> Self {
+        let index = DomainIndex::new(policies, plan, 0.25);
+        Self { model, policies, plan, index, decisions: Vec::new() }
+    }
+
+    /// The highest-priority instance whose domain holds `measured`, through the index.
+    pub fn select(&self, measured: &Apex) -> Option<usize> {
+        self.index.candidates(measured.y).iter().copied().find(|&id| self.holds(id, measured))
+    }
+
+    /// The same choice by a plain scan of the whole order (the reference for tests).
+    pub fn select_by_scan(&self, measured: &Apex) -> Option<usize> {
+        self.plan.order().iter().copied().find(|&id| self.holds(id, measured))
+    }
+
+    fn holds(&self, id: usize, x: &Apex) -> bool {
+        self.policies.get(id).is_some_and(|p| {
+            p.domain_box().is_some_and(|b| b.contains(x)) && p.domain_contains(self.model, x)
+        })
+    }
+
+    /// The full decision at `measured`: instance, goal point, priority and control.
+    pub fn decide_at(&self, measured: &Apex) -> Option<Decision> {
+        let id = self.select(measured)?;
+        let instance = self.plan.instance(id)?;
+        let control = self.policies[id].control(self.model, measured, &instance.goal)?;
+        Some(Decision { policy: id, goal: instance.goal, priority: instance.priority, control })
+    }
+
+    /// Every decision taken through the [`Controller`] interface, in order (`None`: no policy).
+    pub fn decisions(&self) -> &[Option<Decision>] {
+        &self.decisions
+    }
+}
+
+impl Controller for Executive<'_> {
+    fn decide(&mut self, measured: &Apex) -> Option<Command> {
+        let decision = self.decide_at(measured);
+        match &decision {
+            Some(d) => tracing::debug!(policy = d.policy, priority = d.priority, "selected"),
+            None => tracing::info!(?measured, "no policy's domain holds the measured state"),
+        }
+        self.decisions.push(decision);
+        decision.map(|d| Command { control: d.control, policy: Some(d.policy) })
+    }
+}

@@ -1,0 +1,307 @@
+//! The RON schema of a scenario file, as plain serde structs.
+//!
+//! These types mirror the file one to one and hold unvalidated numbers; [`crate::load`] turns them
+//! into the library types. Every optional section has a `Default` built from the library's own
+//! defaults, and every field of an optional section defaults on its own, so a file only spells out
+//! what it changes. Ranges are RON tuples `(lo, hi)`.
+//!
+//! To add a section (say `planner: (...)`): add a `*Def` struct here with
+//! `#[serde(default, deny_unknown_fields)]` and a `Default` impl, add the field to
+//! [`ScenarioDef`] with `#[serde(default)]`, validate it in `validate.rs` and document it in
+//! `docs/scenarios.md`.
+
+use hop_dynamics::Real;
+use hop_regions::GenerationParams;
+use hop_sim::{ActuationError, Disturbances, MeasurementNoise, SimConfig, Tolerance, Wind};
+use serde::Deserialize;
+
+/// A closed range `(lo, hi)` as written in the file.
+pub type Range = (Real, Real);
+
+/// The whole file: `Scenario(...)`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename = "Scenario", deny_unknown_fields)]
+pub struct ScenarioDef {
+    /// Short name of the scenario.
+    pub name: String,
+    /// Free text (default empty).
+    #[serde(default)]
+    pub description: String,
+    /// Physical parameters of the hopper.
+    pub model: ModelDef,
+    /// The actual terrain, pieces sorted by start.
+    pub terrain: Vec<PieceDef>,
+    /// The terrain the planner sees (default: the actual terrain).
+    #[serde(default)]
+    pub sensed_terrain: Option<Vec<PieceDef>>,
+    /// Policy-generation parameters (default: the paper's values).
+    #[serde(default)]
+    pub policies: PoliciesDef,
+    /// The initial apex state.
+    pub start: StateDef,
+    /// The goal apex state.
+    pub goal: StateDef,
+    /// How close to the goal counts as reached.
+    #[serde(default)]
+    pub goal_tolerance: ToleranceDef,
+    /// Disturbances of the simulation (default: none).
+    #[serde(default)]
+    pub disturbances: DisturbancesDef,
+    /// Largest number of hops of a run.
+    #[serde(default = "default_max_hops")]
+    pub max_hops: usize,
+    /// Integration step of the simulator, s.
+    #[serde(default = "default_time_step")]
+    pub time_step: Real,
+}
+
+fn default_max_hops() -> usize {
+    SimConfig::default().max_hops
+}
+
+fn default_time_step() -> Real {
+    SimConfig::default().time_step
+}
+
+/// `model: (mass: 1.0, gravity: 9.81, leg_length: 0.4)`; every field required.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "Model", deny_unknown_fields)]
+pub struct ModelDef {
+    /// Mass, kg.
+    pub mass: Real,
+    /// Gravitational acceleration, m/s^2.
+    pub gravity: Real,
+    /// Leg rest length `l0`, m.
+    pub leg_length: Real,
+}
+
+/// One terrain piece: `Ground(start, end, height)` or `Hole(start, end, floor?)`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "Piece", deny_unknown_fields)]
+pub enum PieceDef {
+    /// Flat ground, a foothold.
+    Ground {
+        /// Left end, m.
+        start: Real,
+        /// Right end, m.
+        end: Real,
+        /// Height of the ground, m.
+        height: Real,
+    },
+    /// A hole, no foothold. Without a floor it is a gap: its floor is `HOLE_DEPTH` below the lower
+    /// neighbour.
+    Hole {
+        /// Left end, m.
+        start: Real,
+        /// Right end, m.
+        end: Real,
+        /// Height of the hole's floor, m (optional).
+        #[serde(default)]
+        floor: Option<Real>,
+    },
+}
+
+impl PieceDef {
+    /// `(start, end)`.
+    pub fn span(&self) -> (Real, Real) {
+        match *self {
+            PieceDef::Ground { start, end, .. } | PieceDef::Hole { start, end, .. } => (start, end),
+        }
+    }
+
+    /// The given height: the ground's height or the hole's floor (`None` for a gap).
+    pub fn height(&self) -> Option<Real> {
+        match *self {
+            PieceDef::Ground { height, .. } => Some(height),
+            PieceDef::Hole { floor, .. } => floor,
+        }
+    }
+
+    /// The name of the height field in the file: `height` or `floor`.
+    pub fn height_field(&self) -> &'static str {
+        match self {
+            PieceDef::Ground { .. } => "height",
+            PieceDef::Hole { .. } => "floor",
+        }
+    }
+
+    /// `true` for a hole without floor.
+    pub fn is_gap(&self) -> bool {
+        matches!(self, PieceDef::Hole { floor: None, .. })
+    }
+}
+
+/// An apex state `(y: .., z: .., yd: ..)`; every field required.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "State", deny_unknown_fields)]
+pub struct StateDef {
+    /// Horizontal position, m.
+    pub y: Real,
+    /// Height of the centre of mass (absolute), m.
+    pub z: Real,
+    /// Horizontal speed, m/s.
+    pub yd: Real,
+}
+
+/// `policies: (...)`, the policy-generation parameters.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename = "Policies", default, deny_unknown_fields)]
+pub struct PoliciesDef {
+    /// Length of a foothold section, m.
+    pub section_length: Real,
+    /// Apex speed range of forward motion, m/s.
+    pub forward_speed: Range,
+    /// Top speed of the slow motion the stopping policies accept, m/s.
+    pub stop_speed: Real,
+    /// Apex flight-height range above the section's virtual surface, m.
+    pub apex_height: Range,
+    /// Energy levels as equivalent heights above the section's virtual surface, m.
+    pub energy_levels: Vec<Range>,
+    /// Allowed velocity gain.
+    pub k: Range,
+    /// Allowed surface angle, rad.
+    pub theta: Range,
+    /// Stance shift of steps that leave forward, m.
+    pub exit_shift: Range,
+    /// Stance shift of stopping steps, m.
+    pub stop_shift: Range,
+}
+
+impl Default for PoliciesDef {
+    fn default() -> Self {
+        let g = GenerationParams::default();
+        let r = |i: hop_dynamics::Interval| (i.lo, i.hi);
+        Self {
+            section_length: g.section_length,
+            forward_speed: r(g.forward_speed),
+            stop_speed: g.stop_speed,
+            apex_height: r(g.apex_height),
+            energy_levels: g.energy_levels.iter().copied().map(r).collect(),
+            k: r(g.k),
+            theta: r(g.theta),
+            exit_shift: r(g.exit_shift),
+            stop_shift: r(g.stop_shift),
+        }
+    }
+}
+
+/// `goal_tolerance: (y: .., z: .., yd: ..)`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "Tolerance", default, deny_unknown_fields)]
+pub struct ToleranceDef {
+    /// On `y`, m.
+    pub y: Real,
+    /// On `z`, m.
+    pub z: Real,
+    /// On `yd`, m/s.
+    pub yd: Real,
+}
+
+impl Default for ToleranceDef {
+    fn default() -> Self {
+        let t = Tolerance::default();
+        Self {
+            y: t.y,
+            z: t.z,
+            yd: t.yd,
+        }
+    }
+}
+
+/// `disturbances: (...)`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename = "Disturbances", default, deny_unknown_fields)]
+pub struct DisturbancesDef {
+    /// Seed of every random draw.
+    pub seed: u64,
+    /// Horizontal wind force.
+    pub wind: WindDef,
+    /// Noise on the measured apex state.
+    pub measurement_noise: NoiseDef,
+    /// Error on the applied control.
+    pub actuation_error: ActuationDef,
+}
+
+impl Default for DisturbancesDef {
+    fn default() -> Self {
+        let d = Disturbances::default();
+        Self {
+            seed: d.seed,
+            wind: WindDef::default(),
+            measurement_noise: NoiseDef::default(),
+            actuation_error: ActuationDef::default(),
+        }
+    }
+}
+
+/// `wind: (...)`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "Wind", default, deny_unknown_fields)]
+pub struct WindDef {
+    /// Constant force, N.
+    pub constant: Real,
+    /// Total gust amplitude, N.
+    pub gust_amplitude: Real,
+    /// Range of gust periods, s.
+    pub gust_period: Range,
+    /// Number of sinusoids in the gust.
+    pub gust_components: usize,
+}
+
+impl Default for WindDef {
+    fn default() -> Self {
+        let w = Wind::default();
+        Self {
+            constant: w.constant,
+            gust_amplitude: w.gust_amplitude,
+            gust_period: w.gust_period,
+            gust_components: w.gust_components,
+        }
+    }
+}
+
+/// `measurement_noise: (...)`, standard deviations.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "MeasurementNoise", default, deny_unknown_fields)]
+pub struct NoiseDef {
+    /// On `y`, m.
+    pub y: Real,
+    /// On `z`, m.
+    pub z: Real,
+    /// On `yd`, m/s.
+    pub yd: Real,
+}
+
+impl Default for NoiseDef {
+    fn default() -> Self {
+        let n = MeasurementNoise::default();
+        Self {
+            y: n.y,
+            z: n.z,
+            yd: n.yd,
+        }
+    }
+}
+
+/// `actuation_error: (...)`, standard deviations.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "ActuationError", default, deny_unknown_fields)]
+pub struct ActuationDef {
+    /// Relative error on `k`.
+    pub k: Real,
+    /// Absolute error on `theta`, rad.
+    pub theta: Real,
+    /// Absolute error on `dy`, m.
+    pub dy: Real,
+}
+
+impl Default for ActuationDef {
+    fn default() -> Self {
+        let a = ActuationError::default();
+        Self {
+            k: a.k,
+            theta: a.theta,
+            dy: a.dy,
+        }
+    }
+}

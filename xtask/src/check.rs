@@ -1,0 +1,41 @@
+//! `cargo xtask check FILE...`: load every scenario file, print `ok` or its errors.
+
+use std::path::PathBuf;
+
+use anyhow::bail;
+
+/// Arguments of `check`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Scenario files (RON) to check.
+    #[arg(required = true, value_name = "FILE")]
+    files: Vec<PathBuf>,
+}
+
+/// Checks every file (an unreadable or invalid one does not stop the others); fails when any did.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let mut failed = 0usize;
+    for path in &args.files {
+        let name = path.display().to_string();
+        tracing::debug!(file = %name, "checking");
+        let text = match std::fs::read_to_string(path) {
+            Ok(text) => text,
+            Err(e) => {
+                println!("{name}: cannot read: {e}");
+                failed += 1;
+                continue;
+            }
+        };
+        match hop_scenario::load(&name, &text) {
+            Ok(scenario) => println!("ok  {name}  ({})", scenario.summary()),
+            Err(e) => {
+                println!("{e}");
+                failed += 1;
+            }
+        }
+    }
+    if failed > 0 {
+        bail!("{failed} of {} scenario files failed", args.files.len());
+    }
+    Ok(())
+}
