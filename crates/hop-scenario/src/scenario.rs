@@ -1,6 +1,7 @@
 //! The validated scenario and the entry points.
 
 use hop_dynamics::{Apex, Params, Real};
+use hop_planner::PlannerOptions;
 use hop_regions::GenerationParams;
 use hop_sim::{Disturbances, SimConfig};
 use hop_terrain::{Surface, Terrain};
@@ -34,6 +35,8 @@ pub struct Scenario {
     pub sim: SimConfig,
     /// Disturbances of a simulation.
     pub disturbances: Disturbances,
+    /// Weights of the planner's cost function.
+    pub planner: PlannerOptions,
 }
 
 /// Parses and validates a scenario. `source_name` (usually the file's path) prefixes every

@@ -11,6 +11,7 @@
 //! `docs/scenarios.md`.
 
 use hop_dynamics::Real;
+use hop_planner::PlannerOptions;
 use hop_regions::GenerationParams;
 use hop_sim::{ActuationError, Disturbances, MeasurementNoise, SimConfig, Tolerance, Wind};
 use serde::Deserialize;
@@ -47,6 +48,9 @@ pub struct ScenarioDef {
     /// Disturbances of the simulation (default: none).
     #[serde(default)]
     pub disturbances: DisturbancesDef,
+    /// Weights of the planner's cost function (default: step 1, safety 0.5).
+    #[serde(default)]
+    pub planner: PlannerDef,
     /// Largest number of hops of a run.
     #[serde(default = "default_max_hops")]
     pub max_hops: usize,
@@ -181,6 +185,26 @@ impl Default for PoliciesDef {
             theta: r(g.theta),
             exit_shift: r(g.exit_shift),
             stop_shift: r(g.stop_shift),
+        }
+    }
+}
+
+/// `planner: (step_cost: 1.0, safety_weight: 0.5)`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "Planner", default, deny_unknown_fields)]
+pub struct PlannerDef {
+    /// Cost of every hop (> 0).
+    pub step_cost: Real,
+    /// Extra cost of handing over at the edge of the next domain (>= 0).
+    pub safety_weight: Real,
+}
+
+impl Default for PlannerDef {
+    fn default() -> Self {
+        let o = PlannerOptions::default();
+        Self {
+            step_cost: o.step_cost,
+            safety_weight: o.safety_weight,
         }
     }
 }

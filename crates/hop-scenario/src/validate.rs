@@ -3,6 +3,7 @@
 use std::f64::consts::FRAC_PI_2;
 
 use hop_dynamics::{Apex, Interval, Params, Real};
+use hop_planner::PlannerOptions;
 use hop_regions::GenerationParams;
 use hop_sim::{ActuationError, Disturbances, MeasurementNoise, SimConfig, Tolerance, Wind};
 use hop_terrain::{HOLE_DEPTH, PieceSpec, Surface, Terrain};
@@ -127,6 +128,8 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
         c.positive(field, v);
     }
     disturbances(&mut c, def);
+    c.positive("planner.step_cost", def.planner.step_cost);
+    c.non_negative("planner.safety_weight", def.planner.safety_weight, "a weight");
     if def.max_hops == 0 {
         c.push("max_hops", "0", "must be at least 1");
     }
@@ -192,7 +195,12 @@ fn build(def: &ScenarioDef, params: Params, actual: Terrain, sensed: Terrain) ->
         },
         seed: d.seed,
     };
+    let planner = PlannerOptions {
+        step_cost: def.planner.step_cost,
+        safety_weight: def.planner.safety_weight,
+    };
     Scenario {
+        planner,
         name: def.name.clone(),
         description: def.description.clone(),
         params,
