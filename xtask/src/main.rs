@@ -5,6 +5,9 @@ use clap::{Parser, Subcommand};
 use tracing_subscriber::EnvFilter;
 
 mod check;
+mod common;
+mod output;
+mod run;
 
 /// Reactive footstep planning for a planar spring-mass hopper.
 #[derive(Debug, Parser)]
@@ -18,6 +21,8 @@ struct Cli {
 enum Cmd {
     /// Parse and validate scenario files; report every problem of every file.
     Check(check::Args),
+    /// Plan a scenario, simulate the reactive and open-loop controllers, draw the figure.
+    Run(run::Args),
 }
 
 fn main() -> ExitCode {
@@ -30,6 +35,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.cmd {
         Cmd::Check(args) => check::run(&args),
+        Cmd::Run(args) => run::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

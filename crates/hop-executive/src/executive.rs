@@ -132,3 +132,32 @@ impl Controller for Executive<'_> {
         decision.map(|d| Command { control: d.control, policy: Some(d.policy) })
     }
 }
+
+/// The open-loop baseline (the paper's red trajectories): replays a fixed control sequence
+/// whatever the state, then keeps hopping in place with the symmetric control `k = 1, theta = 0,
+/// dy = 0` (what the ideal run does once at its goal).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OpenLoop {
+    controls: Vec<Control>,
+    next: usize,
+}
+
+impl OpenLoop {
+    /// Replays `controls` in order.
+    pub fn new(controls: Vec<Control>) -> Self {
+        Self { controls, next: 0 }
+    }
+
+    /// How many controls of the sequence were replayed.
+    pub fn replayed(&self) -> usize {
+        self.next.min(self.controls.len())
+    }
+}
+
+impl Controller for OpenLoop {
+    fn decide(&mut self, _measured: &Apex) -> Option<Command> {
+        let control = self.controls.get(self.next).copied().unwrap_or(Control::SYMMETRIC);
+        self.next += 1;
+        Some(Command { control, policy: None })
+    }
+}

@@ -11,4 +11,4 @@
 
 mod executive;
 
-pub use executive::{Decision, DomainIndex, Executive};
+pub use executive::{Decision, DomainIndex, Executive, OpenLoop};

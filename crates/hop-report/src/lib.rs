@@ -1,1 +1,36 @@
-//! tmp
+//! Reports of the hopper planner: policy tables, a versioned JSON trace of runs, and SVG figures
+//! in the style of Arslan, Saranli and Morgul's Figs. 4-9.
+//!
+//! Everything returns `String`s (or JSON values); nothing here touches the file system: the
+//! caller (the xtask) writes the files. Figures are drawn with `plotters`' SVG backend; text
+//! layout uses DejaVu Sans embedded from the `dejavu` crate through plotters' pure-Rust
+//! `ab_glyph` font backend, so no system font or native library is needed to *produce* a figure
+//! (a viewer renders the `<text>` elements with its own `sans-serif` font).
+//!
+//! - [`policy_table`], [`policy_rows`], [`policy_summary`]: the policy table (JSON) and a short
+//!   human summary of a generation.
+//! - [`trace_json`], [`trace`]: the run trace, schema version [`TRACE_VERSION`]
+//!   (documented in `docs/trace.md`).
+//! - [`run_figure`], [`coverage_figures`]: the figures (documented in `docs/figures.md`).
+//! - [`raster`]: the grid rasteriser behind the region drawings.
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+
+mod error;
+pub mod figure;
+pub mod raster;
+mod table;
+mod trace;
+
+pub use error::{Error, Result};
+pub use figure::{
+    Coverage, CrossSection, RunFigure, SliceCoverage, Trajectory, coverage_figures,
+    cross_sections_for_run, run_figure,
+};
+pub use table::{PolicyRow, SectionRow, policy_rows, policy_summary, policy_table};
+pub use trace::{
+    InstanceInfo, TRACE_VERSION, Trace, TraceApex, TraceCrash, TraceInput, TracePolicy, TraceRun,
+    trace, trace_json,
+};

@@ -3,4 +3,5 @@
 mod common;
 mod generation;
 mod geometry;
+mod soundness;
 mod tightness;

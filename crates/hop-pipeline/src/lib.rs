@@ -1,0 +1,122 @@
+//! Runs a scenario end to end, the way `cargo xtask run` does, as library calls:
+//! generate the policies over the sensed terrain, build the prepares graph, plan for the goal,
+//! then simulate on the actual terrain under the scenario's disturbances
+//! - the **ideal** run: the reactive controller on the planner's own model (sensed terrain, no
+//!   disturbance), whose applied controls make the open-loop plan;
+//! - the **reactive** run: the executive, deciding at every measured apex;
+//! - the **open-loop** run: the ideal run's controls replayed whatever the state.
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+
+use std::time::{Duration, Instant};
+
+use hop_dynamics::Control;
+use hop_executive::{Decision, Executive, OpenLoop};
+use hop_graph::{GraphOptions, PreparesGraph};
+use hop_planner::Plan;
+use hop_regions::{Generated, Model};
+use hop_scenario::Scenario;
+use hop_sim::{simulate, Disturbances, Run};
+
+/// What can stop a scenario from running.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// Policy generation rejected the parameters.
+    #[error("policy generation: {0}")]
+    Regions(#[from] hop_regions::Error),
+    /// The planner could not plan (for example a goal in no feasible goal set).
+    #[error("planning: {0}")]
+    Planner(#[from] hop_planner::Error),
+}
+
+/// The pipeline's result type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Wall-clock time of each stage.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Timings {
+    /// Policy generation.
+    pub generate: Duration,
+    /// Prepares-graph construction.
+    pub graph: Duration,
+    /// Planning.
+    pub plan: Duration,
+    /// The three simulations.
+    pub simulate: Duration,
+}
+
+/// The offline part: policies, graph and plan for a scenario.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The planner's model (sensed terrain).
+    pub model: Model,
+    /// The policies.
+    pub generated: Generated,
+    /// The prepares graph.
+    pub graph: PreparesGraph,
+    /// The plan for the scenario's goal.
+    pub plan: Plan,
+    /// Time of each stage so far.
+    pub timings: Timings,
+}
+
+/// The three simulated runs.
+#[derive(Debug, Clone)]
+pub struct Runs {
+    /// Reactive controller on the planner's model, no disturbance.
+    pub ideal: Run,
+    /// Reactive controller on the actual terrain under the disturbances.
+    pub reactive: Run,
+    /// The executive's decision at every apex of the reactive run.
+    pub reactive_decisions: Vec<Option<Decision>>,
+    /// The ideal run's controls replayed on the actual terrain under the disturbances.
+    pub open_loop: Run,
+}
+
+/// Generates the policies, builds the graph and plans. `progress` is called once per policy
+/// during the graph construction.
+pub fn prepare(scenario: Scenario, graph_options: &GraphOptions, progress: &(dyn Fn() + Sync)) -> Result<Prepared> {
+    let mut timings = Timings::default();
+    let model = Model::new(scenario.params, &scenario.sensed);
+    let t = Instant::now();
+    let generated = hop_regions::generate(&model, &scenario.generation)?;
+    timings.generate = t.elapsed();
+    tracing::info!(policies = generated.policies.len(), "policies generated");
+    let t = Instant::now();
+    let graph = hop_graph::build(&model, &generated.policies, graph_options, progress);
+    timings.graph = t.elapsed();
+    tracing::info!(edges = graph.edges().len(), "prepares graph built");
+    let t = Instant::now();
+    let plan = hop_planner::plan(&model, &generated.policies, &graph, &scenario.goal, &scenario.planner)?;
+    timings.plan = t.elapsed();
+    tracing::info!(instances = plan.len(), "planned");
+    Ok(Prepared { scenario, model, generated, graph, plan, timings })
+}
+
+impl Prepared {
+    /// Simulates the ideal, reactive and open-loop runs.
+    pub fn simulate(&mut self) -> Runs {
+        let t = Instant::now();
+        let s = &self.scenario;
+        let policies = &self.generated.policies;
+        let mut ideal_executive = Executive::new(&self.model, policies, &self.plan);
+        let ideal = simulate(&s.params, &s.sensed, s.start, &mut ideal_executive, &Disturbances::default(), &s.sim);
+        let mut executive = Executive::new(&self.model, policies, &self.plan);
+        let reactive = simulate(&s.params, &s.actual, s.start, &mut executive, &s.disturbances, &s.sim);
+        let controls: Vec<Control> = ideal.apexes.iter().filter_map(|a| a.applied).collect();
+        let mut open = OpenLoop::new(controls);
+        let open_loop = simulate(&s.params, &s.actual, s.start, &mut open, &s.disturbances, &s.sim);
+        self.timings.simulate = t.elapsed();
+        Runs { ideal, reactive, reactive_decisions: executive.decisions().to_vec(), open_loop }
+    }
+}
+
+/// The names of the policies selected along a run, in order.
+pub fn selected_names(generated: &Generated, run: &Run) -> Vec<String> {
+    run.apexes
+        .iter()
+        .filter_map(|a| a.command.and_then(|c| c.policy))
+        .filter_map(|id| generated.policies.get(id).map(|p| p.name().to_string()))
+        .collect()
+}

@@ -1,0 +1,76 @@
+//! End-to-end tests over the repository's scenarios.
+
+use std::path::Path;
+
+use hop_graph::GraphOptions;
+use hop_pipeline::{prepare, selected_names, Prepared, Runs};
+use hop_sim::Outcome;
+
+fn run_file(path: &Path) -> (Prepared, Runs) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let scenario = hop_scenario::load(&path.display().to_string(), &text).unwrap();
+    let mut prepared = prepare(scenario, &GraphOptions::default(), &|| {}).unwrap();
+    let runs = prepared.simulate();
+    (prepared, runs)
+}
+
+fn scenario(name: &str) -> (Prepared, Runs) {
+    run_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(format!("{name}.ron")))
+}
+
+/// The regression summary of a scenario: selected policies of the reactive run, both outcomes.
+fn summary(p: &Prepared, runs: &Runs) -> String {
+    let mut out = String::new();
+    for (label, run) in [("reactive", &runs.reactive), ("open_loop", &runs.open_loop)] {
+        let end = run.final_apex().map(|a| a.state).unwrap_or_default();
+        out += &format!(
+            "{label}: {} after {} hops, last apex ({:.2}, {:.2}, {:.2})\n",
+            run.outcome.name(),
+            run.hops(),
+            end.y,
+            end.z,
+            end.yd
+        );
+    }
+    out += &format!("reactive policies: {}\n", selected_names(&p.generated, &runs.reactive).join(" "));
+    out
+}
+
+#[test]
+fn scenario_snapshots() {
+    insta::glob!("../../../../scenarios", "*.ron", |path| {
+        let (p, runs) = run_file(path);
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        insta::with_settings!({ snapshot_suffix => name, prepend_module_to_snapshot => false }, {
+            insta::assert_snapshot!("policy_sequence", summary(&p, &runs));
+        });
+    });
+}
+
+#[test]
+fn fig7_follows_the_plan_exactly() {
+    let (p, runs) = scenario("fig7");
+    assert_eq!(runs.reactive.outcome, Outcome::ReachedGoal);
+    let apexes = &runs.reactive.apexes;
+    let mut last_priority = f64::INFINITY;
+    for pair in apexes.windows(2) {
+        let command = pair[0].command.expect("every apex but the last has a command");
+        let id = command.policy.expect("the reactive controller names its policy");
+        let instance = p.plan.instance(id).expect("selected policies are instantiated");
+        let error = pair[1].state.max_abs_diff(&instance.goal);
+        assert!(error < 1e-6, "apex after {} misses its goal point by {error}", p.generated.policies[id].name());
+        assert!(instance.priority < last_priority, "priority did not fall at {}", p.generated.policies[id].name());
+        last_priority = instance.priority;
+    }
+    assert_eq!(last_priority, 0.0, "the last instance is a goal policy");
+}
+
+#[test]
+fn disturbed_scenarios_crash_open_loop_but_not_reactive() {
+    for name in ["fig8", "fig9"] {
+        let (_, runs) = scenario(name);
+        assert_eq!(runs.ideal.outcome, Outcome::ReachedGoal, "{name}: ideal");
+        assert_eq!(runs.reactive.outcome, Outcome::ReachedGoal, "{name}: reactive");
+        assert!(matches!(runs.open_loop.outcome, Outcome::Crashed { .. }), "{name}: open loop {}", runs.open_loop.outcome);
+    }
+}

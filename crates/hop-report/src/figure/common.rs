@@ -1,0 +1,350 @@
+//! What the figures share: the embedded font, colours, the view rectangle and its clipping,
+//! the terrain drawing and the side legend.
+
+use std::sync::OnceLock;
+
+use hop_dynamics::{Interval, Real};
+use hop_terrain::{Surface, Terrain};
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+use crate::raster::Rect;
+use crate::{Error, Result};
+
+/// The font family every text uses (registered with DejaVu Sans).
+pub(crate) const FONT: &str = "sans-serif";
+
+/// Registers DejaVu Sans (regular and bold) as plotters' `sans-serif` family, once.
+pub(crate) fn ensure_fonts() -> Result<()> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular()).is_ok()
+            && plotters::style::register_font(FONT, FontStyle::Bold, dejavu::sans::bold()).is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err(Error::Font("DejaVu Sans was rejected by ab_glyph".to_string()))
+    }
+}
+
+pub(crate) const GROUND_FILL: RGBColor = RGBColor(200, 200, 200);
+pub(crate) const HOLE_FILL: RGBColor = RGBColor(110, 110, 110);
+pub(crate) const GROUND_LINE: RGBColor = RGBColor(40, 40, 40);
+pub(crate) const SENSED_LINE: RGBColor = RGBColor(150, 60, 0);
+pub(crate) const VIRTUAL_LINE: RGBColor = RGBColor(120, 120, 120);
+pub(crate) const DOMAIN: RGBColor = RGBColor(0, 160, 60);
+pub(crate) const GOAL: RGBColor = RGBColor(220, 30, 30);
+pub(crate) const BLUE: RGBColor = RGBColor(31, 100, 200);
+pub(crate) const RED: RGBColor = RGBColor(214, 39, 40);
+pub(crate) const GREEN: RGBColor = RGBColor(30, 150, 30);
+const PALETTE: [RGBColor; 5] = [
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+/// Colour of a trajectory by label: `reactive` blue, `open_loop` red, `ideal` green, others
+/// from a fixed palette by position.
+pub(crate) fn trajectory_colour(label: &str, position: usize) -> RGBColor {
+    match label {
+        "reactive" => BLUE,
+        "open_loop" | "open-loop" => RED,
+        "ideal" => GREEN,
+        _ => PALETTE[position % PALETTE.len()],
+    }
+}
+
+/// The visible rectangle of a chart, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct View {
+    pub y: Interval,
+    pub z: Interval,
+}
+
+impl View {
+    /// Clips a rectangle to the view; `None` when outside.
+    pub(crate) fn clip_rect(&self, r: &Rect) -> Option<Rect> {
+        Some(Rect {
+            y: r.y.intersect(&self.y)?,
+            z: r.z.intersect(&self.z)?,
+        })
+    }
+
+    pub(crate) fn contains(&self, y: Real, z: Real) -> bool {
+        self.y.contains(y) && self.z.contains(z)
+    }
+
+    /// Clips a polyline to the view: the visible pieces, each of at least two points. Non-finite
+    /// points break the line.
+    pub(crate) fn clip_polyline(&self, points: &[(Real, Real)]) -> Vec<Vec<(Real, Real)>> {
+        let mut out: Vec<Vec<(Real, Real)>> = Vec::new();
+        let mut current: Vec<(Real, Real)> = Vec::new();
+        let flush = |current: &mut Vec<(Real, Real)>, out: &mut Vec<Vec<(Real, Real)>>| {
+            if current.len() >= 2 {
+                out.push(std::mem::take(current));
+            } else {
+                current.clear();
+            }
+        };
+        for w in points.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let finite = a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite();
+            let clipped = if finite { self.clip_segment(a, b) } else { None };
+            match clipped {
+                Some((p, q)) => {
+                    if current.last() != Some(&p) {
+                        flush(&mut current, &mut out);
+                        current.push(p);
+                    }
+                    current.push(q);
+                }
+                None => flush(&mut current, &mut out),
+            }
+        }
+        flush(&mut current, &mut out);
+        out
+    }
+
+    /// Liang-Barsky clipping of the segment `a b`.
+    fn clip_segment(
+        &self,
+        a: (Real, Real),
+        b: (Real, Real),
+    ) -> Option<((Real, Real), (Real, Real))> {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let mut t0: Real = 0.0;
+        let mut t1: Real = 1.0;
+        let checks = [
+            (-dx, a.0 - self.y.lo),
+            (dx, self.y.hi - a.0),
+            (-dy, a.1 - self.z.lo),
+            (dy, self.z.hi - a.1),
+        ];
+        for (p, q) in checks {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return None;
+                }
+            } else {
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(r);
+                } else {
+                    t1 = t1.min(r);
+                }
+            }
+        }
+        if t0 > t1 {
+            return None;
+        }
+        let at = |t: Real| {
+            if t == 0.0 {
+                a
+            } else if t == 1.0 {
+                b
+            } else {
+                (a.0 + t * dx, a.1 + t * dy)
+            }
+        };
+        Some((at(t0), at(t1)))
+    }
+}
+
+/// The top outline of a terrain: a step polyline over all its pieces, dropping to `bottom` at
+/// both ends of the map.
+pub(crate) fn outline(terrain: &Terrain, bottom: Real) -> Vec<(Real, Real)> {
+    let pieces = terrain.pieces();
+    let mut points = Vec::with_capacity(pieces.len() * 2 + 2);
+    if let Some(first) = pieces.first() {
+        points.push((first.start, bottom));
+    }
+    for p in pieces {
+        points.push((p.start, p.height));
+        points.push((p.end, p.height));
+    }
+    if let Some(last) = pieces.last() {
+        points.push((last.end, bottom));
+    }
+    points
+}
+
+pub(crate) type Chart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Fills the terrain under its outline (ground light grey, holes dark grey) within the view.
+pub(crate) fn draw_terrain_fill(chart: &mut Chart<'_, '_>, terrain: &Terrain, view: &View) -> Result<()> {
+    let rects: Vec<(Rect, RGBColor)> = terrain
+        .pieces()
+        .iter()
+        .filter_map(|p| {
+            let r = Rect {
+                y: Interval::new(p.start, p.end),
+                z: Interval::new(view.z.lo, p.height),
+            };
+            let colour = match p.surface {
+                Surface::Ground => GROUND_FILL,
+                Surface::Hole => HOLE_FILL,
+            };
+            view.clip_rect(&r).map(|r| (r, colour))
+        })
+        .collect();
+    chart
+        .draw_series(rects.iter().map(|(r, c)| {
+            Rectangle::new([(r.y.lo, r.z.lo), (r.y.hi, r.z.hi)], c.filled())
+        }))
+        .map_err(Error::draw)?;
+    Ok(())
+}
+
+/// Draws a terrain outline (solid or dashed) within the view.
+pub(crate) fn draw_outline(
+    chart: &mut Chart<'_, '_>,
+    terrain: &Terrain,
+    view: &View,
+    style: ShapeStyle,
+    dashed: bool,
+) -> Result<()> {
+    let points = outline(terrain, view.z.lo - 1.0);
+    for piece in view.clip_polyline(&points) {
+        if dashed {
+            chart
+                .draw_series(std::iter::once(DashedPathElement::new(piece, 7, 5, style)))
+                .map_err(Error::draw)?;
+        } else {
+            chart
+                .draw_series(std::iter::once(PathElement::new(piece, style)))
+                .map_err(Error::draw)?;
+        }
+    }
+    Ok(())
+}
+
+/// Draws raster rectangles (clipped to the view) filled with `colour` at `alpha`.
+pub(crate) fn draw_rects(
+    chart: &mut Chart<'_, '_>,
+    rects: &[Rect],
+    view: &View,
+    colour: RGBColor,
+    alpha: f64,
+) -> Result<()> {
+    let style = colour.mix(alpha).filled();
+    chart
+        .draw_series(
+            rects
+                .iter()
+                .filter_map(|r| view.clip_rect(r))
+                .map(|r| Rectangle::new([(r.y.lo, r.z.lo), (r.y.hi, r.z.hi)], style)),
+        )
+        .map_err(Error::draw)?;
+    Ok(())
+}
+
+/// How an entry of the side legend is drawn.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Glyph {
+    /// A filled square.
+    Fill(RGBColor, f64),
+    /// A line.
+    Line(RGBColor, u32),
+    /// A dashed line.
+    Dashed(RGBColor, u32),
+    /// A circle marker.
+    Circle(RGBColor),
+    /// A triangle marker.
+    Triangle(RGBColor),
+    /// A cross marker.
+    Cross(RGBColor),
+}
+
+/// Draws the legend entries top-down in `area` (pixel coordinates), in a framed box.
+pub(crate) fn draw_legend(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    top: i32,
+    entries: &[(String, Glyph)],
+) -> Result<()> {
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let (w, _) = area.dim_in_pixel();
+    let line_h = 22;
+    let x0 = 8;
+    let box_w = w as i32 - 16;
+    let box_h = entries.len() as i32 * line_h + 12;
+    area.draw(&Rectangle::new(
+        [(x0, top), (x0 + box_w, top + box_h)],
+        ShapeStyle::from(&WHITE).filled(),
+    ))
+    .map_err(Error::draw)?;
+    area.draw(&Rectangle::new(
+        [(x0, top), (x0 + box_w, top + box_h)],
+        ShapeStyle::from(&RGBColor(120, 120, 120)).stroke_width(1),
+    ))
+    .map_err(Error::draw)?;
+    let font = (FONT, 15).into_font().color(&BLACK);
+    for (i, (label, glyph)) in entries.iter().enumerate() {
+        let cy = top + 6 + i as i32 * line_h + line_h / 2;
+        let gx = x0 + 10;
+        match *glyph {
+            Glyph::Fill(c, a) => area.draw(&Rectangle::new(
+                [(gx, cy - 7), (gx + 24, cy + 7)],
+                c.mix(a).filled(),
+            )),
+            Glyph::Line(c, width) => area.draw(&PathElement::new(
+                vec![(gx, cy), (gx + 24, cy)],
+                c.stroke_width(width),
+            )),
+            Glyph::Dashed(c, width) => area.draw(&DashedPathElement::new(
+                vec![(gx, cy), (gx + 24, cy)],
+                5,
+                3,
+                c.stroke_width(width),
+            )),
+            Glyph::Circle(c) => area.draw(&Circle::new((gx + 12, cy), 5, c.filled())),
+            Glyph::Triangle(c) => area.draw(&TriangleMarker::new((gx + 12, cy), 7, c.filled())),
+            Glyph::Cross(c) => area.draw(&Cross::new((gx + 12, cy), 6, c.stroke_width(3))),
+        }
+        .map_err(Error::draw)?;
+        area.draw(&Text::new(
+            label.clone(),
+            (gx + 34, cy),
+            font.pos(Pos::new(HPos::Left, VPos::Center)),
+        ))
+        .map_err(Error::draw)?;
+    }
+    Ok(())
+}
+
+/// Tick label with as few decimals as the tick step needs.
+pub(crate) fn tick(v: &f64) -> String {
+    let r = (v * 100.0).round() / 100.0;
+    if (r - r.round()).abs() < 1e-9 {
+        format!("{r:.0}")
+    } else if ((r * 10.0) - (r * 10.0).round()).abs() < 1e-9 {
+        format!("{r:.1}")
+    } else {
+        format!("{r:.2}")
+    }
+}
+
+/// The virtual surfaces of two terrains differ (piece by piece).
+pub(crate) fn differs(a: &Terrain, b: &Terrain) -> bool {
+    a.pieces() != b.pieces()
+}
+
+/// Lowest and highest ground height of a terrain (holes excluded; the hole floors when there
+/// is no ground, which validated terrains never have).
+pub(crate) fn ground_range(t: &Terrain) -> (Real, Real) {
+    let (lo, hi) = t
+        .pieces()
+        .iter()
+        .filter(|p| p.surface == Surface::Ground)
+        .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.height), hi.max(p.height))
+        });
+    if lo.is_finite() { (lo, hi) } else { t.height_range() }
+}

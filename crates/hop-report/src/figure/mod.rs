@@ -1,0 +1,9 @@
+//! SVG figures drawn with plotters: run figures (the paper's Figs. 7-9) and coverage figures
+//! (Figs. 4-6). See `docs/figures.md`.
+
+mod common;
+mod coverage;
+mod run;
+
+pub use coverage::{Coverage, SliceCoverage, coverage_figures};
+pub use run::{CrossSection, RunFigure, Trajectory, cross_sections_for_run, run_figure};

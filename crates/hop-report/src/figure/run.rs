@@ -1,0 +1,306 @@
+//! Run figures: the paper's Figs. 7-9.
+
+use hop_dynamics::{Apex, Interval, Real, Vector2};
+use hop_regions::{Model, Policy};
+use hop_sim::Run;
+use hop_terrain::{Surface, Terrain};
+use plotters::prelude::*;
+
+use super::common::{
+    self, DOMAIN, FONT, GOAL, GROUND_FILL, GROUND_LINE, Glyph, HOLE_FILL, SENSED_LINE,
+    VIRTUAL_LINE, View, draw_legend, draw_outline, draw_rects, draw_terrain_fill, ensure_fonts,
+    tick, trajectory_colour,
+};
+use crate::raster::{CROSS_SECTION_CELL, Rect, domain_raster, goal_raster};
+use crate::{Error, Result};
+
+/// Width of a run figure, px.
+const WIDTH: u32 = 1600;
+/// Width of the legend panel on the right, px.
+const LEGEND_WIDTH: u32 = 300;
+/// Opacity of the cross-section fills.
+const REGION_ALPHA: f64 = 0.28;
+
+/// One trajectory to draw.
+#[derive(Debug, Clone, Copy)]
+pub struct Trajectory<'a> {
+    /// Legend label; `reactive` is drawn blue, `open_loop` red, `ideal` green.
+    pub label: &'a str,
+    /// The `(y, z)` path of the body.
+    pub path: &'a [Vector2],
+    /// Where it crashed, marked with an X.
+    pub crash: Option<Vector2>,
+}
+
+/// The regions drawn at one apex: the active policy's domain and the previous policy's feasible
+/// goal set, both cut at the apex's measured speed.
+#[derive(Debug, Clone, Copy)]
+pub struct CrossSection<'a> {
+    /// Apex speed of the cut, m/s.
+    pub speed: Real,
+    /// The active policy (its domain `D` is drawn green).
+    pub domain: &'a Policy,
+    /// The previously active policy (its feasible goal set `G_f` is drawn red).
+    pub previous_goal: Option<&'a Policy>,
+}
+
+/// Everything a run figure shows.
+#[derive(Debug, Clone)]
+pub struct RunFigure<'a> {
+    /// Title over the plot.
+    pub title: String,
+    /// The planner's model (the policies' sets are tested against it).
+    pub model: &'a Model,
+    /// The actual ground (real heights), drawn filled.
+    pub actual: &'a Terrain,
+    /// The ground the planner sensed (real heights), drawn dashed when it differs.
+    pub sensed: &'a Terrain,
+    /// Leg rest length `l0`: the thin line is the actual ground raised by it (where the body
+    /// bounces).
+    pub leg_length: Real,
+    /// Trajectories, drawn in order.
+    pub trajectories: Vec<Trajectory<'a>>,
+    /// Cross sections, one per apex of the reactive run.
+    pub cross_sections: Vec<CrossSection<'a>>,
+    /// Start apex (black dot).
+    pub start: Apex,
+    /// Goal apex (yellow triangle).
+    pub goal: Apex,
+}
+
+/// The cross sections of a run: at every apex whose command names a policy (by id into
+/// `policies`), that policy's domain and the previous apex's policy's goal set, cut at the
+/// apex's *measured* speed (what the controller tested).
+pub fn cross_sections_for_run<'a>(run: &Run, policies: &'a [Policy]) -> Vec<CrossSection<'a>> {
+    let find = |id: usize| {
+        policies
+            .get(id)
+            .filter(|p| p.id() == id)
+            .or_else(|| policies.iter().find(|p| p.id() == id))
+    };
+    let mut previous: Option<&'a Policy> = None;
+    let mut out = Vec::new();
+    for record in &run.apexes {
+        let active = record.command.and_then(|c| c.policy).and_then(find);
+        if let Some(domain) = active {
+            out.push(CrossSection {
+                speed: record.measured.yd,
+                domain,
+                previous_goal: previous,
+            });
+        }
+        previous = active;
+    }
+    out
+}
+
+/// Finite `(y, z)` of a point.
+fn finite(v: Vector2) -> Option<(Real, Real)> {
+    (v.x.is_finite() && v.y.is_finite()).then_some((v.x, v.y))
+}
+
+/// The visible rectangle: the map and everything drawn on it, with margins.
+fn view_of(fig: &RunFigure<'_>, l0: Real) -> View {
+    let (e0, e1) = fig.actual.extent();
+    let (s0, s1) = fig.sensed.extent();
+    let (map_lo, map_hi) = (e0.min(s0), e1.max(s1));
+    let (g_lo, g_hi) = common::ground_range(fig.actual);
+    let (sg_lo, sg_hi) = common::ground_range(fig.sensed);
+    let mut y = Interval::new(map_lo, map_hi);
+    let mut z_lo = g_lo.min(sg_lo) - 0.3;
+    let mut z_hi = g_hi.max(sg_hi) + l0 + 0.2;
+    let mut include = |(py, pz): (Real, Real)| {
+        y = y.hull(&Interval::new(py, py));
+        z_hi = z_hi.max(pz);
+    };
+    for t in &fig.trajectories {
+        t.path.iter().copied().filter_map(finite).for_each(&mut include);
+    }
+    for a in [fig.start, fig.goal] {
+        if a.y.is_finite() && a.z.is_finite() {
+            include((a.y, a.z));
+        }
+    }
+    for t in &fig.trajectories {
+        if let Some((_, cz)) = t.crash.and_then(finite) {
+            z_lo = z_lo.min(cz - 0.15);
+        }
+    }
+    // Keep runaway paths from squashing the map.
+    let y = Interval::new(y.lo.max(map_lo - 3.0) - 0.2, y.hi.min(map_hi + 3.0) + 0.2);
+    let z_hi = z_hi.min(g_hi.max(sg_hi) + l0 + 8.0) + 0.25;
+    View {
+        y,
+        z: Interval::new(z_lo, z_hi),
+    }
+}
+
+/// Draws a run figure (the paper's Figs. 7-9) as an SVG document.
+///
+/// Layers, bottom to top: the actual ground (filled grey, holes dark), its outline, the sensed
+/// ground (dashed, only when it differs), the virtual surface (actual ground raised by
+/// `leg_length`, thin), the cross sections (domain green, previous feasible goal red, both
+/// translucent), the trajectories, the start and goal markers and the crash crosses. The legend
+/// stands in a panel on the right. Axes are in metres with equal scales where the height allows.
+pub fn run_figure(fig: &RunFigure<'_>) -> Result<String> {
+    ensure_fonts()?;
+    let l0 = fig.leg_length;
+    if !(l0.is_finite() && l0 >= 0.0) {
+        return Err(Error::InvalidInput(format!(
+            "leg length must be finite and non-negative, got {l0}"
+        )));
+    }
+    let view = view_of(fig, l0);
+
+    // Rasterise the cross sections first (pure computation).
+    let mut domains: Vec<Rect> = Vec::new();
+    let mut goals: Vec<Rect> = Vec::new();
+    for cs in &fig.cross_sections {
+        if !cs.speed.is_finite() {
+            continue;
+        }
+        if let Some(r) = domain_raster(fig.model, cs.domain, cs.speed, CROSS_SECTION_CELL) {
+            domains.extend(r.rects);
+        }
+        let previous = cs
+            .previous_goal
+            .and_then(|prev| goal_raster(fig.model, prev, cs.speed, CROSS_SECTION_CELL));
+        if let Some(r) = previous {
+            goals.extend(r.rects);
+        }
+    }
+
+    // Size: equal scales on both axes, the plot height clamped to a readable range.
+    let plot_width = (WIDTH - LEGEND_WIDTH) as Real - 24.0 - 62.0;
+    let ppm = plot_width / view.y.width();
+    let plot_height = (view.z.width() * ppm).clamp(320.0, 900.0);
+    let height = (plot_height + 24.0 + 48.0 + 44.0).round() as u32;
+
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(Error::draw)?;
+        let (plot_area, legend_area) = root.split_horizontally(WIDTH - LEGEND_WIDTH);
+        let mut chart = ChartBuilder::on(&plot_area)
+            .caption(&fig.title, (FONT, 24))
+            .margin(12)
+            .x_label_area_size(48)
+            .y_label_area_size(62)
+            .build_cartesian_2d(view.y.lo..view.y.hi, view.z.lo..view.z.hi)
+            .map_err(Error::draw)?;
+        chart
+            .configure_mesh()
+            .x_desc("y (m)")
+            .y_desc("z (m)")
+            .x_labels(16)
+            .y_labels(8)
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 17))
+            .bold_line_style(BLACK.mix(0.07))
+            .light_line_style(TRANSPARENT)
+            .draw()
+            .map_err(Error::draw)?;
+
+        draw_terrain_fill(&mut chart, fig.actual, &view)?;
+        draw_outline(&mut chart, fig.actual, &view, GROUND_LINE.stroke_width(2), false)?;
+        let sensed_differs = common::differs(fig.actual, fig.sensed);
+        if sensed_differs {
+            draw_outline(&mut chart, fig.sensed, &view, SENSED_LINE.stroke_width(2), true)?;
+        }
+        draw_outline(
+            &mut chart,
+            &fig.actual.raised(l0),
+            &view,
+            VIRTUAL_LINE.stroke_width(1),
+            false,
+        )?;
+        draw_rects(&mut chart, &domains, &view, DOMAIN, REGION_ALPHA)?;
+        draw_rects(&mut chart, &goals, &view, GOAL, REGION_ALPHA)?;
+
+        let mut entries: Vec<(String, Glyph)> = vec![("actual ground".into(), Glyph::Fill(GROUND_FILL, 1.0))];
+        let holes = fig.actual.pieces().iter().any(|p| {
+            p.surface == Surface::Hole && p.end > view.y.lo && p.start < view.y.hi
+        });
+        if holes {
+            entries.push(("hole (no foothold)".into(), Glyph::Fill(HOLE_FILL, 1.0)));
+        }
+        if sensed_differs {
+            entries.push(("sensed ground".into(), Glyph::Dashed(SENSED_LINE, 2)));
+        }
+        entries.push(("virtual surface (ground + l0)".into(), Glyph::Line(VIRTUAL_LINE, 1)));
+
+        for (i, t) in fig.trajectories.iter().enumerate() {
+            let colour = trajectory_colour(t.label, i);
+            let points: Vec<(Real, Real)> = t.path.iter().map(|v| (v.x, v.y)).collect();
+            for piece in view.clip_polyline(&points) {
+                chart
+                    .draw_series(std::iter::once(PathElement::new(piece, colour.stroke_width(2))))
+                    .map_err(Error::draw)?;
+            }
+            entries.push((t.label.to_string(), Glyph::Line(colour, 3)));
+        }
+        if !domains.is_empty() {
+            entries.push(("domain D (active policy)".into(), Glyph::Fill(DOMAIN, 0.45)));
+        }
+        if !goals.is_empty() {
+            entries.push(("goal set G_f (previous policy)".into(), Glyph::Fill(GOAL, 0.45)));
+        }
+
+        let start_colour = BLACK;
+        let goal_colour = RGBColor(240, 170, 0);
+        if view.contains(fig.start.y, fig.start.z) {
+            chart
+                .draw_series(std::iter::once(Circle::new(
+                    (fig.start.y, fig.start.z),
+                    6,
+                    start_colour.filled(),
+                )))
+                .map_err(Error::draw)?;
+        }
+        entries.push((
+            format!("start (ẏ = {:.2} m/s)", fig.start.yd),
+            Glyph::Circle(start_colour),
+        ));
+        if view.contains(fig.goal.y, fig.goal.z) {
+            chart
+                .draw_series(std::iter::once(TriangleMarker::new(
+                    (fig.goal.y, fig.goal.z),
+                    9,
+                    goal_colour.filled(),
+                )))
+                .map_err(Error::draw)?;
+            chart
+                .draw_series(std::iter::once(TriangleMarker::new(
+                    (fig.goal.y, fig.goal.z),
+                    9,
+                    BLACK.stroke_width(1),
+                )))
+                .map_err(Error::draw)?;
+        }
+        entries.push((
+            format!("goal (ẏ = {:.2} m/s)", fig.goal.yd),
+            Glyph::Triangle(goal_colour),
+        ));
+        let crashes: Vec<(Real, Real)> = fig
+            .trajectories
+            .iter()
+            .filter_map(|t| t.crash.and_then(finite))
+            .filter(|&(y, z)| view.contains(y, z))
+            .collect();
+        if !crashes.is_empty() {
+            chart
+                .draw_series(
+                    crashes
+                        .iter()
+                        .map(|&p| Cross::new(p, 9, BLACK.stroke_width(3))),
+                )
+                .map_err(Error::draw)?;
+            entries.push(("crash".into(), Glyph::Cross(BLACK)));
+        }
+        draw_legend(&legend_area, 56, &entries)?;
+        root.present().map_err(Error::draw)?;
+    }
+    Ok(svg)
+}

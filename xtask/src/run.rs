@@ -1,0 +1,94 @@
+//! `cargo xtask run FILE`: plan a scenario and simulate the reactive and open-loop controllers.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use hop_graph::GraphOptions;
+use hop_pipeline::{prepare, selected_names, Prepared, Runs};
+use hop_sim::{Outcome, Run};
+
+use crate::common::{load_scenario, progress_bar, seconds};
+
+/// Arguments of `run`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Scenario file (RON).
+    #[arg(value_name = "FILE")]
+    file: PathBuf,
+    /// Write the trace (JSON, see docs/trace.md) here.
+    #[arg(long, value_name = "OUT.json")]
+    trace: Option<PathBuf>,
+    /// Write the figure (SVG) here; default `out/<scenario>.svg`.
+    #[arg(long, value_name = "OUT.svg")]
+    figure: Option<PathBuf>,
+    /// Worker threads of the graph construction (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+/// Loads, plans, simulates, prints the table, writes the figure and the trace.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let scenario = load_scenario(&args.file)?;
+    let name = scenario.name.clone();
+    let bar = progress_bar(scenario_policy_estimate(&scenario), "prepares graph");
+    let options = GraphOptions { threads: args.threads, ..GraphOptions::default() };
+    let mut prepared = prepare(scenario, &options, &|| bar.inc(1)).with_context(|| format!("scenario {}", args.file.display()))?;
+    bar.finish_and_clear();
+    let runs = prepared.simulate();
+    print_report(&prepared, &runs);
+    let figure = args.figure.clone().unwrap_or_else(|| PathBuf::from(format!("out/{name}.svg")));
+    crate::output::write_run_outputs(&prepared, &runs, &figure, args.trace.as_deref())?;
+    Ok(())
+}
+
+fn scenario_policy_estimate(s: &hop_scenario::Scenario) -> u64 {
+    (s.ground_sections() * 6 * s.generation.energy_levels.len()) as u64
+}
+
+fn print_report(p: &Prepared, runs: &Runs) {
+    let s = &p.scenario;
+    let stats = p.graph.stats();
+    println!(
+        "scenario {}: {} policies on {} sections, {} prepares edges ({} pairs searched), {} instances planned",
+        s.name,
+        p.generated.policies.len(),
+        p.generated.sections.len(),
+        p.graph.edges().len(),
+        stats.searched,
+        p.plan.len()
+    );
+    let t = &p.timings;
+    println!(
+        "time: generate {}, graph {}, plan {}, simulate {}",
+        seconds(t.generate),
+        seconds(t.graph),
+        seconds(t.plan),
+        seconds(t.simulate)
+    );
+    println!();
+    println!("{:<10} {:<13} {:>4} {:>8} {:>7} {:>9}  detail", "controller", "outcome", "hops", "end y", "end z", "to goal");
+    for (label, run) in [("ideal", &runs.ideal), ("reactive", &runs.reactive), ("open_loop", &runs.open_loop)] {
+        let (y, z) = end_point(run);
+        let goal = s.goal;
+        let distance = ((y - goal.y).powi(2) + (z - goal.z).powi(2)).sqrt();
+        let detail = match &run.outcome {
+            Outcome::Crashed { .. } | Outcome::Invalid(_) => run.outcome.to_string(),
+            _ => String::new(),
+        };
+        println!(
+            "{label:<10} {:<13} {:>4} {y:>8.3} {z:>7.3} {distance:>9.3}  {detail}",
+            run.outcome.name(),
+            run.hops()
+        );
+    }
+    println!();
+    println!("reactive policy sequence: {}", selected_names(&p.generated, &runs.reactive).join(" "));
+}
+
+/// Where a run ended: the crash point, or the last apex.
+pub fn end_point(run: &Run) -> (f64, f64) {
+    match &run.outcome {
+        Outcome::Crashed { point, .. } => (point.x, point.y),
+        _ => run.final_apex().map_or((f64::NAN, f64::NAN), |a| (a.state.y, a.state.z)),
+    }
+}
