@@ -4,10 +4,14 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use tracing_subscriber::EnvFilter;
 
+mod bench;
 mod check;
 mod common;
+mod coverage;
 mod output;
+mod policies;
 mod run;
+mod study;
 
 /// Reactive footstep planning for a planar spring-mass hopper.
 #[derive(Debug, Parser)]
@@ -21,8 +25,16 @@ struct Cli {
 enum Cmd {
     /// Parse and validate scenario files; report every problem of every file.
     Check(check::Args),
+    /// Generate the policies of a scenario, print a summary, write the table as JSON.
+    Policies(policies::Args),
+    /// Draw the coverage of domains and goal sets (the paper's Figs. 4-6).
+    Coverage(coverage::Args),
     /// Plan a scenario, simulate the reactive and open-loop controllers, draw the figure.
     Run(run::Args),
+    /// Run the reactive and open-loop controllers over many disturbance seeds.
+    Study(study::Args),
+    /// Run the criterion benchmarks.
+    Bench(bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -35,7 +47,11 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.cmd {
         Cmd::Check(args) => check::run(&args),
+        Cmd::Policies(args) => policies::run(&args),
+        Cmd::Coverage(args) => coverage::run(&args),
         Cmd::Run(args) => run::run(&args),
+        Cmd::Study(args) => study::run(&args),
+        Cmd::Bench(args) => bench::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

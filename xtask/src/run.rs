@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use hop_graph::GraphOptions;
-use hop_pipeline::{prepare, selected_names, Prepared, Runs};
+use hop_pipeline::{Prepared, Runs, prepare, selected_names};
 use hop_sim::{Outcome, Run};
 
 use crate::common::{load_scenario, progress_bar, seconds};
@@ -31,12 +31,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.file)?;
     let name = scenario.name.clone();
     let bar = progress_bar(scenario_policy_estimate(&scenario), "prepares graph");
-    let options = GraphOptions { threads: args.threads, ..GraphOptions::default() };
-    let mut prepared = prepare(scenario, &options, &|| bar.inc(1)).with_context(|| format!("scenario {}", args.file.display()))?;
+    let options = GraphOptions {
+        threads: args.threads,
+        ..GraphOptions::default()
+    };
+    let mut prepared = prepare(scenario, &options, &|| bar.inc(1))
+        .with_context(|| format!("scenario {}", args.file.display()))?;
     bar.finish_and_clear();
     let runs = prepared.simulate();
     print_report(&prepared, &runs);
-    let figure = args.figure.clone().unwrap_or_else(|| PathBuf::from(format!("out/{name}.svg")));
+    let figure = args
+        .figure
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("out/{name}.svg")));
     crate::output::write_run_outputs(&prepared, &runs, &figure, args.trace.as_deref())?;
     Ok(())
 }
@@ -66,8 +73,15 @@ fn print_report(p: &Prepared, runs: &Runs) {
         seconds(t.simulate)
     );
     println!();
-    println!("{:<10} {:<13} {:>4} {:>8} {:>7} {:>9}  detail", "controller", "outcome", "hops", "end y", "end z", "to goal");
-    for (label, run) in [("ideal", &runs.ideal), ("reactive", &runs.reactive), ("open_loop", &runs.open_loop)] {
+    println!(
+        "{:<10} {:<13} {:>4} {:>8} {:>7} {:>9}  detail",
+        "controller", "outcome", "hops", "end y", "end z", "to goal"
+    );
+    for (label, run) in [
+        ("ideal", &runs.ideal),
+        ("reactive", &runs.reactive),
+        ("open_loop", &runs.open_loop),
+    ] {
         let (y, z) = end_point(run);
         let goal = s.goal;
         let distance = ((y - goal.y).powi(2) + (z - goal.z).powi(2)).sqrt();
@@ -82,13 +96,18 @@ fn print_report(p: &Prepared, runs: &Runs) {
         );
     }
     println!();
-    println!("reactive policy sequence: {}", selected_names(&p.generated, &runs.reactive).join(" "));
+    println!(
+        "reactive policy sequence: {}",
+        selected_names(&p.generated, &runs.reactive).join(" ")
+    );
 }
 
 /// Where a run ended: the crash point, or the last apex.
 pub fn end_point(run: &Run) -> (f64, f64) {
     match &run.outcome {
         Outcome::Crashed { point, .. } => (point.x, point.y),
-        _ => run.final_apex().map_or((f64::NAN, f64::NAN), |a| (a.state.y, a.state.z)),
+        _ => run
+            .final_apex()
+            .map_or((f64::NAN, f64::NAN), |a| (a.state.y, a.state.z)),
     }
 }

@@ -20,13 +20,32 @@ impl DomainIndex {
         let boxes: Vec<_> = plan
             .order()
             .iter()
-            .filter_map(|&id| policies.get(id).and_then(|p| p.domain_box()).map(|b| (id, b)))
+            .filter_map(|&id| {
+                policies
+                    .get(id)
+                    .and_then(|p| p.domain_box())
+                    .map(|b| (id, b))
+            })
             .collect();
-        let lo = boxes.iter().map(|(_, b)| b.y.lo).fold(Real::INFINITY, Real::min);
-        let hi = boxes.iter().map(|(_, b)| b.y.hi).fold(Real::NEG_INFINITY, Real::max);
-        let bin_width = if bin_width.is_finite() && bin_width > 0.0 { bin_width } else { 0.25 };
+        let lo = boxes
+            .iter()
+            .map(|(_, b)| b.y.lo)
+            .fold(Real::INFINITY, Real::min);
+        let hi = boxes
+            .iter()
+            .map(|(_, b)| b.y.hi)
+            .fold(Real::NEG_INFINITY, Real::max);
+        let bin_width = if bin_width.is_finite() && bin_width > 0.0 {
+            bin_width
+        } else {
+            0.25
+        };
         if !(lo.is_finite() && hi.is_finite()) {
-            return Self { origin: 0.0, bin_width, bins: Vec::new() };
+            return Self {
+                origin: 0.0,
+                bin_width,
+                bins: Vec::new(),
+            };
         }
         let count = (((hi - lo) / bin_width).floor() as usize) + 1;
         let mut bins = vec![Vec::new(); count];
@@ -38,7 +57,11 @@ impl DomainIndex {
                 bin.push(*id);
             }
         }
-        Self { origin: lo, bin_width, bins }
+        Self {
+            origin: lo,
+            bin_width,
+            bins,
+        }
     }
 
     /// The candidates for a state at `y`, by increasing priority.
@@ -88,17 +111,31 @@ impl<'a> Executive<'a> {
     /// Deploys `plan` (made over `policies` and `model`).
     pub fn new(model: &'a Model, policies: &'a [Policy], plan: &'a Plan) -> Self {
         let index = DomainIndex::new(policies, plan, 0.25);
-        Self { model, policies, plan, index, decisions: Vec::new() }
+        Self {
+            model,
+            policies,
+            plan,
+            index,
+            decisions: Vec::new(),
+        }
     }
 
     /// The highest-priority instance whose domain holds `measured`, through the index.
     pub fn select(&self, measured: &Apex) -> Option<usize> {
-        self.index.candidates(measured.y).iter().copied().find(|&id| self.holds(id, measured))
+        self.index
+            .candidates(measured.y)
+            .iter()
+            .copied()
+            .find(|&id| self.holds(id, measured))
     }
 
     /// The same choice by a plain scan of the whole order (the reference for tests).
     pub fn select_by_scan(&self, measured: &Apex) -> Option<usize> {
-        self.plan.order().iter().copied().find(|&id| self.holds(id, measured))
+        self.plan
+            .order()
+            .iter()
+            .copied()
+            .find(|&id| self.holds(id, measured))
     }
 
     fn holds(&self, id: usize, x: &Apex) -> bool {
@@ -112,7 +149,12 @@ impl<'a> Executive<'a> {
         let id = self.select(measured)?;
         let instance = self.plan.instance(id)?;
         let control = self.policies[id].control(self.model, measured, &instance.goal)?;
-        Some(Decision { policy: id, goal: instance.goal, priority: instance.priority, control })
+        Some(Decision {
+            policy: id,
+            goal: instance.goal,
+            priority: instance.priority,
+            control,
+        })
     }
 
     /// Every decision taken through the [`Controller`] interface, in order (`None`: no policy).
@@ -129,7 +171,10 @@ impl Controller for Executive<'_> {
             None => tracing::info!(?measured, "no policy's domain holds the measured state"),
         }
         self.decisions.push(decision);
-        decision.map(|d| Command { control: d.control, policy: Some(d.policy) })
+        decision.map(|d| Command {
+            control: d.control,
+            policy: Some(d.policy),
+        })
     }
 }
 
@@ -156,8 +201,15 @@ impl OpenLoop {
 
 impl Controller for OpenLoop {
     fn decide(&mut self, _measured: &Apex) -> Option<Command> {
-        let control = self.controls.get(self.next).copied().unwrap_or(Control::SYMMETRIC);
+        let control = self
+            .controls
+            .get(self.next)
+            .copied()
+            .unwrap_or(Control::SYMMETRIC);
         self.next += 1;
-        Some(Command { control, policy: None })
+        Some(Command {
+            control,
+            policy: None,
+        })
     }
 }

@@ -7,7 +7,10 @@
 //!
 //! The executive knows policies, the plan and the simulator's controller interface; it does not
 //! plan and does not simulate.
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 mod executive;
 

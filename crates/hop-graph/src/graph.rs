@@ -4,7 +4,7 @@ use hop_dynamics::{Apex, Real};
 use hop_regions::{Model, Policy};
 use petgraph::graph::DiGraph;
 
-use crate::search::{witness, GoalNodes, SearchGrid};
+use crate::search::{GoalNodes, SearchGrid, witness};
 
 /// An edge `from -> to`: `from` can prepare `to`, `G_f(from) ∩ D(to) ≠ ∅`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -13,10 +13,12 @@ pub struct Edge {
     pub from: usize,
     /// The prepared policy's id.
     pub to: usize,
-    /// A state in both `G_f(from)` and `D(to)`, the deepest found inside `D(to)`.
+    /// A state in both `G_f(from)` and `D(to)`, the safest found (`Policy::safety_depth`).
     pub witness: Apex,
-    /// Depth of the witness inside `D(to)` (`Policy::domain_depth`), in `(0, 0.5]`.
+    /// How safely the witness hands over to `to` (`Policy::safety_depth`), in `(0, 0.5]`.
     pub depth: Real,
+    /// Flight height of the witness above `to`'s virtual surface, m (how long the next fall is).
+    pub height: Real,
 }
 
 /// Options of the construction.
@@ -67,7 +69,11 @@ impl PreparesGraph {
 
     /// The edges `j -> id`: the policies that can prepare `id`.
     pub fn preparing(&self, id: usize) -> impl Iterator<Item = &Edge> + '_ {
-        self.incoming.get(id).into_iter().flatten().map(|&e| &self.edges[e])
+        self.incoming
+            .get(id)
+            .into_iter()
+            .flatten()
+            .map(|&e| &self.edges[e])
     }
 
     /// Construction statistics.
@@ -95,8 +101,16 @@ impl PreparesGraph {
                 list.push(index);
             }
         }
-        let stats = GraphStats { edges: edges.len(), ..stats };
-        Self { policy_count, edges, incoming, stats }
+        let stats = GraphStats {
+            edges: edges.len(),
+            ..stats
+        };
+        Self {
+            policy_count,
+            edges,
+            incoming,
+            stats,
+        }
     }
 }
 
@@ -125,13 +139,21 @@ fn edges_from(
         }
         in_reach += 1;
         let target = &policies[to];
-        let Some(domain_box) = target.domain_box() else { continue };
+        let Some(domain_box) = target.domain_box() else {
+            continue;
+        };
         if goal_box.intersect(&domain_box).is_none() {
             continue;
         }
         searched += 1;
         if let Some(w) = witness(model, from, target, &nodes, grid) {
-            out.push(Edge { from: from.id(), to, witness: w.state, depth: w.depth });
+            out.push(Edge {
+                from: from.id(),
+                to,
+                witness: w.state,
+                depth: w.depth,
+                height: w.state.z - target.surface_height(),
+            });
         }
     }
     (out, in_reach, searched)
@@ -170,7 +192,10 @@ pub fn build(
             policies.iter().map(per_policy).collect()
         }
     });
-    let mut stats = GraphStats { pairs: policies.len() * policies.len(), ..GraphStats::default() };
+    let mut stats = GraphStats {
+        pairs: policies.len() * policies.len(),
+        ..GraphStats::default()
+    };
     let mut edges = Vec::new();
     for (e, in_reach, searched) in results {
         stats.in_reach += in_reach;
@@ -185,7 +210,10 @@ pub fn build(
 fn run<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> T {
     #[cfg(feature = "parallel")]
     if let Some(n) = threads {
-        if let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(n.max(1)).build() {
+        if let Ok(pool) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+        {
             return pool.install(f);
         }
     }

@@ -9,9 +9,12 @@
 //! inside `D(j)`, which the planner uses as the goal point of `i` (the "maximally safe" choice).
 //!
 //! The crate knows policies and their regions; it knows nothing of goals, priorities or runs.
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 mod graph;
 pub mod search;
 
-pub use graph::{build, Edge, GraphOptions, GraphStats, PreparesGraph};
+pub use graph::{Edge, GraphOptions, GraphStats, PreparesGraph, build};

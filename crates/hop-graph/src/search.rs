@@ -11,7 +11,7 @@
 //! velocity is feasible from all of `D(i)` ([`GoalNodes`], the part of `G_f` that does not depend
 //! on `y*`). For a pair, the search takes each node inside `j`'s speed and height ranges, the `y*`
 //! that centres the touchdown on `j` (clamped into both intervals), keeps the candidates passing
-//! both exact tests and returns the one deepest in `D(j)`, refined on a finer grid around it.
+//! both exact tests and returns the safest (`Policy::safety_depth`), refined on a finer grid around it.
 //! Every returned point is exact by construction; a pair whose intersection falls between the
 //! nodes can be missed (an edge lost costs coverage, never soundness).
 
@@ -23,7 +23,7 @@ use hop_regions::{Model, Policy};
 pub struct Witness {
     /// The apex state, in both sets.
     pub state: Apex,
-    /// `Policy::domain_depth` of `j` at `state`, in `(0, 0.5]`.
+    /// `Policy::safety_depth` of `j` at `state`, in `(0, 0.5]`.
     pub depth: Real,
 }
 
@@ -40,7 +40,11 @@ pub struct SearchGrid {
 
 impl Default for SearchGrid {
     fn default() -> Self {
-        Self { nodes: 24, refine: 5, pair: 12 }
+        Self {
+            nodes: 24,
+            refine: 5,
+            pair: 12,
+        }
     }
 }
 
@@ -57,7 +61,10 @@ impl GoalNodes {
     /// box where a first `n x n` scan found feasible velocities, grown by one scan cell.
     pub fn new(model: &Model, policy: &Policy, n: usize) -> Self {
         let n = n.max(2);
-        let empty = Self { nodes: Vec::new(), cell: (0.0, 0.0) };
+        let empty = Self {
+            nodes: Vec::new(),
+            cell: (0.0, 0.0),
+        };
         let Some(b) = policy.goal_box() else {
             return empty;
         };
@@ -66,12 +73,26 @@ impl GoalNodes {
             return empty;
         };
         let grow = |i: Interval, d: Real, whole: Interval| {
-            Interval::new(i.lo - d, i.hi + d).intersect(&whole).unwrap_or(i)
+            Interval::new(i.lo - d, i.hi + d)
+                .intersect(&whole)
+                .unwrap_or(i)
         };
-        Self::scan(model, policy, grow(yd, scan.cell.0, b.yd), grow(z, scan.cell.1, b.z), n)
+        Self::scan(
+            model,
+            policy,
+            grow(yd, scan.cell.0, b.yd),
+            grow(z, scan.cell.1, b.z),
+            n,
+        )
     }
 
-    fn scan(model: &Model, policy: &Policy, yd_range: Interval, z_range: Interval, n: usize) -> Self {
+    fn scan(
+        model: &Model,
+        policy: &Policy,
+        yd_range: Interval,
+        z_range: Interval,
+        n: usize,
+    ) -> Self {
         let mut nodes = Vec::new();
         for a in 0..n {
             let yd = yd_range.lerp((a as Real + 0.5) / n as Real);
@@ -82,12 +103,18 @@ impl GoalNodes {
                 }
             }
         }
-        Self { nodes, cell: (yd_range.width() / n as Real, z_range.width() / n as Real) }
+        Self {
+            nodes,
+            cell: (yd_range.width() / n as Real, z_range.width() / n as Real),
+        }
     }
 
     fn extent(&self) -> Option<(Interval, Interval)> {
         let first = self.nodes.first()?;
-        let init = (Interval::new(first.0, first.0), Interval::new(first.1, first.1));
+        let init = (
+            Interval::new(first.0, first.0),
+            Interval::new(first.1, first.1),
+        );
         Some(self.nodes.iter().fold(init, |(a, b), &(yd, z)| {
             (a.hull(&Interval::new(yd, yd)), b.hull(&Interval::new(z, z)))
         }))
@@ -127,13 +154,21 @@ fn candidate(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Op
 /// The candidate at `(yd*, z*)` if it lies in both sets, with its depth in `D(to)`.
 fn try_node(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Option<Witness> {
     let x = candidate(model, from, to, yd, z)?;
-    (to.domain_contains(model, &x) && from.goal_contains(model, &x))
-        .then(|| Witness { state: x, depth: to.domain_depth(model, &x) })
+    (to.domain_contains(model, &x) && from.goal_contains(model, &x)).then(|| Witness {
+        state: x,
+        depth: to.safety_depth(model, &x),
+    })
 }
 
 /// Searches `G_f(from) ∩ D(to)` for its deepest point in `D(to)`; `None` when none was found.
 /// `nodes` are `from`'s [`GoalNodes`].
-pub fn witness(model: &Model, from: &Policy, to: &Policy, nodes: &GoalNodes, grid: &SearchGrid) -> Option<Witness> {
+pub fn witness(
+    model: &Model,
+    from: &Policy,
+    to: &Policy,
+    nodes: &GoalNodes,
+    grid: &SearchGrid,
+) -> Option<Witness> {
     let domain_box = to.domain_box()?;
     let speed = to.speed_in();
     let mut best: Option<Witness> = None;

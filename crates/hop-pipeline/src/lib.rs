@@ -5,7 +5,10 @@
 //!   disturbance), whose applied controls make the open-loop plan;
 //! - the **reactive** run: the executive, deciding at every measured apex;
 //! - the **open-loop** run: the ideal run's controls replayed whatever the state.
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 use std::time::{Duration, Instant};
 
@@ -15,7 +18,7 @@ use hop_graph::{GraphOptions, PreparesGraph};
 use hop_planner::Plan;
 use hop_regions::{Generated, Model};
 use hop_scenario::Scenario;
-use hop_sim::{simulate, Disturbances, Run};
+use hop_sim::{Disturbances, Run, simulate};
 
 /// What can stop a scenario from running.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -76,7 +79,11 @@ pub struct Runs {
 
 /// Generates the policies, builds the graph and plans. `progress` is called once per policy
 /// during the graph construction.
-pub fn prepare(scenario: Scenario, graph_options: &GraphOptions, progress: &(dyn Fn() + Sync)) -> Result<Prepared> {
+pub fn prepare(
+    scenario: Scenario,
+    graph_options: &GraphOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Prepared> {
     let mut timings = Timings::default();
     let model = Model::new(scenario.params, &scenario.sensed);
     let t = Instant::now();
@@ -88,28 +95,132 @@ pub fn prepare(scenario: Scenario, graph_options: &GraphOptions, progress: &(dyn
     timings.graph = t.elapsed();
     tracing::info!(edges = graph.edges().len(), "prepares graph built");
     let t = Instant::now();
-    let plan = hop_planner::plan(&model, &generated.policies, &graph, &scenario.goal, &scenario.planner)?;
+    let plan = hop_planner::plan(
+        &model,
+        &generated.policies,
+        &graph,
+        &scenario.goal,
+        &scenario.planner,
+    )?;
     timings.plan = t.elapsed();
     tracing::info!(instances = plan.len(), "planned");
-    Ok(Prepared { scenario, model, generated, graph, plan, timings })
+    Ok(Prepared {
+        scenario,
+        model,
+        generated,
+        graph,
+        plan,
+        timings,
+    })
 }
 
 impl Prepared {
-    /// Simulates the ideal, reactive and open-loop runs.
+    /// Simulates the ideal, reactive and open-loop runs under the scenario's disturbances.
     pub fn simulate(&mut self) -> Runs {
         let t = Instant::now();
-        let s = &self.scenario;
-        let policies = &self.generated.policies;
-        let mut ideal_executive = Executive::new(&self.model, policies, &self.plan);
-        let ideal = simulate(&s.params, &s.sensed, s.start, &mut ideal_executive, &Disturbances::default(), &s.sim);
-        let mut executive = Executive::new(&self.model, policies, &self.plan);
-        let reactive = simulate(&s.params, &s.actual, s.start, &mut executive, &s.disturbances, &s.sim);
-        let controls: Vec<Control> = ideal.apexes.iter().filter_map(|a| a.applied).collect();
-        let mut open = OpenLoop::new(controls);
-        let open_loop = simulate(&s.params, &s.actual, s.start, &mut open, &s.disturbances, &s.sim);
+        let runs = self.simulate_with(&self.scenario.disturbances);
         self.timings.simulate = t.elapsed();
-        Runs { ideal, reactive, reactive_decisions: executive.decisions().to_vec(), open_loop }
+        runs
     }
+
+    /// Simulates the ideal, reactive and open-loop runs under the given disturbances.
+    pub fn simulate_with(&self, disturbances: &Disturbances) -> Runs {
+        let s = &self.scenario;
+        let ideal = self.ideal_run();
+        let mut executive = Executive::new(&self.model, &self.generated.policies, &self.plan);
+        let reactive = simulate(
+            &s.params,
+            &s.actual,
+            s.start,
+            &mut executive,
+            disturbances,
+            &s.sim,
+        );
+        let mut open = OpenLoop::new(ideal_controls(&ideal));
+        let open_loop = simulate(
+            &s.params,
+            &s.actual,
+            s.start,
+            &mut open,
+            disturbances,
+            &s.sim,
+        );
+        Runs {
+            ideal,
+            reactive,
+            reactive_decisions: executive.decisions().to_vec(),
+            open_loop,
+        }
+    }
+
+    /// The reactive controller on the planner's own world: sensed terrain, no disturbance.
+    pub fn ideal_run(&self) -> Run {
+        let s = &self.scenario;
+        let mut executive = Executive::new(&self.model, &self.generated.policies, &self.plan);
+        simulate(
+            &s.params,
+            &s.sensed,
+            s.start,
+            &mut executive,
+            &Disturbances::default(),
+            &s.sim,
+        )
+    }
+
+    /// A Monte Carlo study: the reactive and open-loop runs under the scenario's disturbances with
+    /// the seeds `first_seed .. first_seed + count`, each run independent of the others.
+    pub fn study(&self, first_seed: u64, count: u64) -> Vec<StudyRun> {
+        let s = &self.scenario;
+        let controls = ideal_controls(&self.ideal_run());
+        (first_seed..first_seed.saturating_add(count))
+            .map(|seed| {
+                let disturbances = Disturbances {
+                    seed,
+                    ..s.disturbances.clone()
+                };
+                let mut executive =
+                    Executive::new(&self.model, &self.generated.policies, &self.plan);
+                let reactive = simulate(
+                    &s.params,
+                    &s.actual,
+                    s.start,
+                    &mut executive,
+                    &disturbances,
+                    &s.sim,
+                );
+                let mut open = OpenLoop::new(controls.clone());
+                let open_loop = simulate(
+                    &s.params,
+                    &s.actual,
+                    s.start,
+                    &mut open,
+                    &disturbances,
+                    &s.sim,
+                );
+                StudyRun {
+                    seed,
+                    reactive,
+                    open_loop,
+                }
+            })
+            .collect()
+    }
+}
+
+/// One seed of a study.
+#[derive(Debug, Clone)]
+pub struct StudyRun {
+    /// The disturbance seed.
+    pub seed: u64,
+    /// The reactive run.
+    pub reactive: Run,
+    /// The open-loop run.
+    pub open_loop: Run,
+}
+
+/// The controls the ideal run applied, in order: the open-loop plan.
+fn ideal_controls(ideal: &Run) -> Vec<Control> {
+    ideal.apexes.iter().filter_map(|a| a.applied).collect()
 }
 
 /// The names of the policies selected along a run, in order.

@@ -12,8 +12,11 @@
 //! paper's FIFO version and gives the same priorities.
 //!
 //! The planner knows policies, their regions and the graph; nothing of simulation or runtime.
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 mod plan;
 
-pub use plan::{plan, plan_fifo, Error, Instance, Plan, PlannerOptions, Result};
+pub use plan::{Error, Instance, Plan, PlannerOptions, Result, plan, plan_fifo};

@@ -42,28 +42,48 @@ pub enum Error {
 /// The planner crate's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
-/// Weights of the cost function `C = step_cost + safety_weight (1 - 2 depth)`.
+/// Weights of the cost function `C = step_cost + safety_weight (1 - 2 depth) + height_weight h`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlannerOptions {
     /// Cost of every hop (> 0).
     pub step_cost: Real,
     /// Extra cost of a hand-over at the edge of the next domain (>= 0).
     pub safety_weight: Real,
+    /// Cost per metre of flight height `h` of the hand-over above the next surface (>= 0): high,
+    /// long flights let disturbances grow before the next correction.
+    pub height_weight: Real,
 }
 
 impl Default for PlannerOptions {
     fn default() -> Self {
-        Self { step_cost: 1.0, safety_weight: 0.5 }
+        Self {
+            step_cost: 1.0,
+            safety_weight: 16.0,
+            height_weight: 1.0,
+        }
     }
 }
 
 impl PlannerOptions {
     fn validate(&self) -> Result<()> {
         if !(self.step_cost.is_finite() && self.step_cost > 0.0) {
-            return Err(Error::InvalidOption { field: "step_cost", rule: "> 0", value: self.step_cost });
+            return Err(Error::InvalidOption {
+                field: "step_cost",
+                rule: "> 0",
+                value: self.step_cost,
+            });
         }
-        if !(self.safety_weight.is_finite() && self.safety_weight >= 0.0) {
-            return Err(Error::InvalidOption { field: "safety_weight", rule: ">= 0", value: self.safety_weight });
+        for (field, value) in [
+            ("safety_weight", self.safety_weight),
+            ("height_weight", self.height_weight),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(Error::InvalidOption {
+                    field,
+                    rule: ">= 0",
+                    value,
+                });
+            }
         }
         Ok(())
     }
@@ -71,7 +91,9 @@ impl PlannerOptions {
     /// Cost of the hand-over along `edge`.
     #[inline]
     pub fn cost(&self, edge: &Edge) -> Real {
-        self.step_cost + self.safety_weight * (1.0 - 2.0 * edge.depth).max(0.0)
+        self.step_cost
+            + self.safety_weight * (1.0 - 2.0 * edge.depth).max(0.0)
+            + self.height_weight * edge.height.max(0.0)
     }
 }
 
@@ -136,23 +158,42 @@ impl Plan {
     fn from_instances(goal: Apex, instances: Vec<Option<Instance>>) -> Self {
         let mut order: Vec<usize> = instances.iter().flatten().map(|i| i.policy).collect();
         order.sort_by(|&a, &b| {
-            let (pa, pb) = (instances[a].map_or(Real::INFINITY, |i| i.priority), instances[b].map_or(Real::INFINITY, |i| i.priority));
+            let (pa, pb) = (
+                instances[a].map_or(Real::INFINITY, |i| i.priority),
+                instances[b].map_or(Real::INFINITY, |i| i.priority),
+            );
             pa.total_cmp(&pb).then(a.cmp(&b))
         });
-        Self { goal, instances, order }
+        Self {
+            goal,
+            instances,
+            order,
+        }
     }
 }
 
 /// Goal policies instantiated at the goal (Table I, lines 3-8).
-fn goal_instances(model: &Model, policies: &[Policy], graph: &PreparesGraph, goal: &Apex) -> Result<Vec<Option<Instance>>> {
+fn goal_instances(
+    model: &Model,
+    policies: &[Policy],
+    graph: &PreparesGraph,
+    goal: &Apex,
+) -> Result<Vec<Option<Instance>>> {
     if graph.policy_count() != policies.len() {
-        return Err(Error::GraphMismatch { graph: graph.policy_count(), policies: policies.len() });
+        return Err(Error::GraphMismatch {
+            graph: graph.policy_count(),
+            policies: policies.len(),
+        });
     }
     let instances: Vec<Option<Instance>> = policies
         .iter()
         .map(|p| {
-            p.goal_contains(model, goal)
-                .then_some(Instance { policy: p.id(), goal: *goal, priority: 0.0, prepares: None })
+            p.goal_contains(model, goal).then_some(Instance {
+                policy: p.id(),
+                goal: *goal,
+                priority: 0.0,
+                prepares: None,
+            })
         })
         .collect();
     if instances.iter().all(Option::is_none) {
@@ -163,12 +204,18 @@ fn goal_instances(model: &Model, policies: &[Policy], graph: &PreparesGraph, goa
 
 /// Relaxes the edge `j -> i` (Table I, lines 13-17); returns `true` when `P(j)` fell.
 fn relax(instances: &mut [Option<Instance>], edge: &Edge, options: &PlannerOptions) -> bool {
-    let Some(prepared) = instances[edge.to] else { return false };
+    let Some(prepared) = instances[edge.to] else {
+        return false;
+    };
     let candidate = prepared.priority + options.cost(edge);
     let current = instances[edge.from].map_or(Real::INFINITY, |i| i.priority);
     if candidate < current {
-        instances[edge.from] =
-            Some(Instance { policy: edge.from, goal: edge.witness, priority: candidate, prepares: Some(edge.to) });
+        instances[edge.from] = Some(Instance {
+            policy: edge.from,
+            goal: edge.witness,
+            priority: candidate,
+            prepares: Some(edge.to),
+        });
         true
     } else {
         false
@@ -194,10 +241,20 @@ impl PartialOrd for Queued {
 }
 
 /// Plans for `goal` with a priority queue (Dijkstra): each policy is settled once.
-pub fn plan(model: &Model, policies: &[Policy], graph: &PreparesGraph, goal: &Apex, options: &PlannerOptions) -> Result<Plan> {
+pub fn plan(
+    model: &Model,
+    policies: &[Policy],
+    graph: &PreparesGraph,
+    goal: &Apex,
+    options: &PlannerOptions,
+) -> Result<Plan> {
     options.validate()?;
     let mut instances = goal_instances(model, policies, graph, goal)?;
-    let mut heap: BinaryHeap<Queued> = instances.iter().flatten().map(|i| Queued(i.priority, i.policy)).collect();
+    let mut heap: BinaryHeap<Queued> = instances
+        .iter()
+        .flatten()
+        .map(|i| Queued(i.priority, i.policy))
+        .collect();
     let mut settled = vec![false; policies.len()];
     while let Some(Queued(priority, i)) = heap.pop() {
         if settled[i] || instances[i].is_none_or(|inst| inst.priority < priority) {
@@ -219,7 +276,13 @@ pub fn plan(model: &Model, policies: &[Policy], graph: &PreparesGraph, goal: &Ap
 
 /// Plans for `goal` exactly as the paper's Table I: a FIFO of instances, re-pushed whenever their
 /// priority falls (label correcting). Same priorities as [`plan`], more work.
-pub fn plan_fifo(model: &Model, policies: &[Policy], graph: &PreparesGraph, goal: &Apex, options: &PlannerOptions) -> Result<Plan> {
+pub fn plan_fifo(
+    model: &Model,
+    policies: &[Policy],
+    graph: &PreparesGraph,
+    goal: &Apex,
+    options: &PlannerOptions,
+) -> Result<Plan> {
     options.validate()?;
     let mut instances = goal_instances(model, policies, graph, goal)?;
     let mut fifo: VecDeque<usize> = instances.iter().flatten().map(|i| i.policy).collect();

@@ -8,7 +8,7 @@ use hop_dynamics::{ControlBounds, Interval, Real};
 use hop_terrain::Surface;
 
 use crate::params::{GenerationParams, Kind};
-use crate::policy::{Model, Policy, PolicySpec, Section};
+use crate::policy::{Envelope, Model, Policy, PolicySpec, Section};
 use crate::{Error, Result};
 
 /// Why (part of) a ground piece got no section.
@@ -36,7 +36,8 @@ pub struct Generated {
 impl GenerationParams {
     /// Checks the parameters; the error names the field and the value.
     pub fn validate(&self) -> Result<()> {
-        let bad = |field: &'static str, value: String| Err(Error::InvalidParameter { field, value });
+        let bad =
+            |field: &'static str, value: String| Err(Error::InvalidParameter { field, value });
         if !(self.section_length.is_finite() && self.section_length > 0.0) {
             return bad("section_length", self.section_length.to_string());
         }
@@ -64,7 +65,10 @@ impl GenerationParams {
             return bad("theta", format!("[{}, {}]", self.theta.lo, self.theta.hi));
         }
         if !(self.apex_height.lo >= 0.0) {
-            return bad("apex_height", format!("[{}, {}]", self.apex_height.lo, self.apex_height.hi));
+            return bad(
+                "apex_height",
+                format!("[{}, {}]", self.apex_height.lo, self.apex_height.hi),
+            );
         }
         if self.energy_levels.is_empty() {
             return bad("energy_levels", "[]".to_string());
@@ -98,11 +102,14 @@ impl GenerationParams {
 
 /// Cuts the model's ground into sections of `params.section_length`.
 pub fn sections(model: &Model, params: &GenerationParams) -> (Vec<Section>, Vec<Skipped>) {
-    let l0 = model.params().leg_length();
     let l_g = params.section_length;
     let mut sections = Vec::new();
     let mut skipped = Vec::new();
-    for (piece_index, piece) in model.surface().pieces().iter().enumerate() {
+    let pieces = model.ground().pieces();
+    let same_ground = |i: usize, j: usize| {
+        pieces[j].surface == Surface::Ground && pieces[j].height == pieces[i].height
+    };
+    for (piece_index, piece) in pieces.iter().enumerate() {
         if piece.surface != Surface::Ground {
             continue;
         }
@@ -113,10 +120,22 @@ pub fn sections(model: &Model, params: &GenerationParams) -> (Vec<Section>, Vec<
             skipped.push(Skipped {
                 piece: piece_index,
                 span: Interval::new(piece.start, piece.end),
-                reason: format!("ground piece {length:.3} m long is shorter than a section ({l_g} m)"),
+                reason: format!(
+                    "ground piece {length:.3} m long is shorter than a section ({l_g} m)"
+                ),
             });
             continue;
         }
+        // The flat ground around the piece: neighbours of the same height join it.
+        let mut first = piece_index;
+        while first > 0 && same_ground(piece_index, first - 1) {
+            first -= 1;
+        }
+        let mut last = piece_index;
+        while last + 1 < pieces.len() && same_ground(piece_index, last + 1) {
+            last += 1;
+        }
+        let ground = Interval::new(pieces[first].start, pieces[last].end);
         let margin = 0.5 * (length - count as Real * l_g).max(0.0);
         if margin > 1e-9 {
             let reason = format!("remainder of {:.3} m split between both ends", 2.0 * margin);
@@ -125,7 +144,11 @@ pub fn sections(model: &Model, params: &GenerationParams) -> (Vec<Section>, Vec<
                 span: Interval::new(piece.start, piece.start + margin),
                 reason: reason.clone(),
             });
-            skipped.push(Skipped { piece: piece_index, span: Interval::new(piece.end - margin, piece.end), reason });
+            skipped.push(Skipped {
+                piece: piece_index,
+                span: Interval::new(piece.end - margin, piece.end),
+                reason,
+            });
         }
         for c in 0..count {
             let start = piece.start + margin + c as Real * l_g;
@@ -134,7 +157,8 @@ pub fn sections(model: &Model, params: &GenerationParams) -> (Vec<Section>, Vec<
                 piece: piece_index,
                 start,
                 end: start + l_g,
-                height: piece.height - l0,
+                height: piece.height,
+                ground,
             });
         }
     }
@@ -145,7 +169,23 @@ pub fn sections(model: &Model, params: &GenerationParams) -> (Vec<Section>, Vec<
 pub fn generate(model: &Model, params: &GenerationParams) -> Result<Generated> {
     params.validate()?;
     let (sections, skipped) = sections(model, params);
-    let mut policies = Vec::with_capacity(sections.len() * Kind::ALL.len() * params.energy_levels.len());
+    let fastest = params
+        .forward_speed
+        .hi
+        .abs()
+        .max(params.forward_speed.lo.abs())
+        .max(params.stop_speed);
+    let energy = params
+        .energy_levels
+        .iter()
+        .skip(1)
+        .fold(params.energy_levels[0], |a, b| a.hull(b));
+    let envelope = Envelope {
+        speed: Interval::new(-fastest, fastest),
+        energy,
+    };
+    let mut policies =
+        Vec::with_capacity(sections.len() * Kind::ALL.len() * params.energy_levels.len());
     for section in &sections {
         for kind in Kind::ALL {
             let (speed_in, speed_out, dy) = params.ranges(kind);
@@ -159,11 +199,20 @@ pub fn generate(model: &Model, params: &GenerationParams) -> Result<Generated> {
                     speed_out,
                     energy: *energy,
                     min_height: params.apex_height.lo,
-                    controls: ControlBounds { k: params.k, theta: params.theta, dy },
+                    controls: ControlBounds {
+                        k: params.k,
+                        theta: params.theta,
+                        dy,
+                    },
+                    envelope,
                 };
                 policies.push(Policy::new(model, spec));
             }
         }
     }
-    Ok(Generated { sections, policies, skipped })
+    Ok(Generated {
+        sections,
+        policies,
+        skipped,
+    })
 }

@@ -3,7 +3,10 @@
 //!
 //! The crate knows the hopper's model (`hop-dynamics`) and the map (`hop-terrain`), nothing of
 //! graphs, planners or simulators.
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 mod aabb;
 mod error;
@@ -14,7 +17,7 @@ mod touchdown_set;
 
 pub use aabb::Aabb;
 pub use error::{Error, Result};
-pub use generate::{generate, sections, Generated, Skipped};
+pub use generate::{Generated, Skipped, generate, sections};
 pub use params::{GenerationParams, Kind};
-pub use policy::{model_step, Model, Policy, PolicySpec, Section};
+pub use policy::{Envelope, Model, Policy, PolicySpec, Section, model_step};
 pub use touchdown_set::TouchdownSet;

@@ -22,7 +22,7 @@
 //! of the true feasible goal set: still sound, slightly conservative.
 
 use hop_dynamics::map::{liftoff_position, liftoff_velocity};
-use hop_dynamics::{deadbeat, Apex, Control, ControlBounds, Interval, Params, Real, Vector2};
+use hop_dynamics::{Apex, Control, ControlBounds, Interval, Params, Real, Vector2, deadbeat};
 use hop_terrain::Terrain;
 use rand::Rng;
 
@@ -34,19 +34,30 @@ use crate::touchdown_set::TouchdownSet;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
     params: Params,
+    ground: Terrain,
     surface: Terrain,
 }
 
 impl Model {
     /// The model of a hopper over the sensed ground (real heights; raised by `l0` here).
     pub fn new(params: Params, sensed_ground: &Terrain) -> Self {
-        Self { params, surface: sensed_ground.raised(params.leg_length()) }
+        Self {
+            params,
+            ground: sensed_ground.clone(),
+            surface: sensed_ground.raised(params.leg_length()),
+        }
     }
 
     /// Hopper parameters.
     #[inline]
     pub fn params(&self) -> &Params {
         &self.params
+    }
+
+    /// The sensed ground (real heights).
+    #[inline]
+    pub fn ground(&self) -> &Terrain {
+        &self.ground
     }
 
     /// The virtual terrain (sensed ground raised by the leg length).
@@ -75,6 +86,9 @@ pub struct Section {
     pub end: Real,
     /// Ground height (real, not raised), m.
     pub height: Real,
+    /// The flat ground this section is part of: the maximal stretch of ground at the same height
+    /// around it (a touchdown anywhere on it is safe; beyond it lies a wall or a hole).
+    pub ground: Interval,
 }
 
 impl Section {
@@ -98,6 +112,7 @@ pub struct Policy {
     energy: Interval,
     min_height: Real,
     controls: ControlBounds,
+    envelope: Envelope,
     /// Virtual surface height `z_v = z_g + l0`.
     surface_height: Real,
     touchdowns: TouchdownSet,
@@ -129,6 +144,17 @@ pub struct PolicySpec {
     pub min_height: Real,
     /// Allowed controls `U`.
     pub controls: ControlBounds,
+    /// The limits shared by all policies of the map.
+    pub envelope: Envelope,
+}
+
+/// The limits that no policy of the map goes beyond: outside them no domain holds a state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Envelope {
+    /// Apex speeds of all kinds, m/s.
+    pub speed: Interval,
+    /// Equivalent heights of all energy levels, m.
+    pub energy: Interval,
 }
 
 impl Policy {
@@ -147,7 +173,12 @@ impl Policy {
             spec.section.end + spec.controls.dy.lo,
             spec.section.start + spec.controls.dy.hi,
         );
-        let name = format!("s{}.{}.e{}", spec.section.index, spec.kind.name(), spec.level);
+        let name = format!(
+            "s{}.{}.e{}",
+            spec.section.index,
+            spec.kind.name(),
+            spec.level
+        );
         let mut policy = Policy {
             id: spec.id,
             name,
@@ -159,6 +190,7 @@ impl Policy {
             energy: spec.energy,
             min_height: spec.min_height,
             controls: spec.controls,
+            envelope: spec.envelope,
             surface_height: z_v,
             touchdowns,
             liftoff,
@@ -271,7 +303,9 @@ impl Policy {
         if !self.section.span().contains(touchdown_y) {
             return false;
         }
-        model.surface().arc_is_free(x.y, x.z, x.yd, self.surface_height, g)
+        model
+            .surface()
+            .arc_is_free(x.y, x.z, x.yd, self.surface_height, g)
     }
 
     /// Exact test of `x in G_f`.
@@ -290,13 +324,9 @@ impl Policy {
         if !self.velocity_feasible(liftoff_v) {
             return false;
         }
-        let section = self.section.span();
         let surface = model.surface();
-        surface.stretch_is_free(
-            section.lo.min(liftoff_y),
-            section.hi.max(liftoff_y),
-            self.surface_height,
-        ) && surface.arc_is_free(x.y, x.z, -x.yd, self.surface_height, model.gravity())
+        self.stance_shift_is_free(surface, liftoff_y)
+            && surface.arc_is_free(x.y, x.z, -x.yd, self.surface_height, model.gravity())
     }
 
     /// The part of `x in G_f` that depends on the goal's speed and height only: `yd*` in the
@@ -309,6 +339,23 @@ impl Policy {
         let probe = Apex::new(0.0, z, yd);
         liftoff_velocity(model.params(), &probe, self.surface_height)
             .is_some_and(|v| self.velocity_feasible(v))
+    }
+
+    /// The stance shifts from every touchdown point of `D` to `liftoff_y` stay in free space.
+    ///
+    /// Touchdowns of `D` fill the section `[a, b]` except an end where a higher piece stands
+    /// (landing at a wall's foot is not free), so the shifts sweep `(a, b)` plus the stretch out to
+    /// `liftoff_y`, closed at `liftoff_y`.
+    fn stance_shift_is_free(&self, surface: &Terrain, liftoff_y: Real) -> bool {
+        let (a, b) = (self.section.start, self.section.end);
+        let max = if liftoff_y > b {
+            surface.max_height_between(a, liftoff_y, false, true)
+        } else if liftoff_y < a {
+            surface.max_height_between(liftoff_y, b, true, false)
+        } else {
+            surface.max_height_between(a, b, false, false)
+        };
+        max <= self.surface_height
     }
 
     /// The liftoff velocity `v' = (yd*, s)` is reached from every touchdown velocity of `S` with
@@ -376,16 +423,48 @@ impl Policy {
         depth
     }
 
+    /// How safely `x` (a state of `D`) hands over to this policy, in `(0, 0.5]`: the smaller of
+    /// [`Policy::domain_depth`] and the touchdown point's distance to the ends of its flat ground
+    /// (the walls and holes around it) over four section lengths. A miss across a section edge
+    /// inside the same flat ground lands on a neighbouring section, which other policies cover;
+    /// a miss across the end of the flat ground hits a wall or falls into a hole.
+    pub fn safety_depth(&self, model: &Model, x: &Apex) -> Real {
+        let g = model.gravity();
+        let h = x.z - self.surface_height;
+        if h < 0.0 {
+            return h;
+        }
+        let touchdown_y = x.y + x.yd * (2.0 * h / g).sqrt();
+        let ground = self.section.ground;
+        let landing = (touchdown_y - ground.lo).min(ground.hi - touchdown_y)
+            / (4.0 * self.section.span().width());
+        self.domain_depth(model, x).min(landing).min(0.5)
+    }
+
     /// A state drawn uniformly from `D` by rejection in its box; `None` after `tries` misses.
-    pub fn sample_domain<R: Rng + ?Sized>(&self, model: &Model, rng: &mut R, tries: usize) -> Option<Apex> {
+    pub fn sample_domain<R: Rng + ?Sized>(
+        &self,
+        model: &Model,
+        rng: &mut R,
+        tries: usize,
+    ) -> Option<Apex> {
         let b = self.domain_box?;
-        (0..tries).map(|_| b.at([rng.random(), rng.random(), rng.random()])).find(|x| self.domain_contains(model, x))
+        (0..tries)
+            .map(|_| b.at([rng.random(), rng.random(), rng.random()]))
+            .find(|x| self.domain_contains(model, x))
     }
 
     /// A goal drawn uniformly from `G_f` by rejection in its box; `None` after `tries` misses.
-    pub fn sample_goal<R: Rng + ?Sized>(&self, model: &Model, rng: &mut R, tries: usize) -> Option<Apex> {
+    pub fn sample_goal<R: Rng + ?Sized>(
+        &self,
+        model: &Model,
+        rng: &mut R,
+        tries: usize,
+    ) -> Option<Apex> {
         let b = self.goal_box?;
-        (0..tries).map(|_| b.at([rng.random(), rng.random(), rng.random()])).find(|x| self.goal_contains(model, x))
+        (0..tries)
+            .map(|_| b.at([rng.random(), rng.random(), rng.random()]))
+            .find(|x| self.goal_contains(model, x))
     }
 
     fn compute_domain_box(&self, g: Real) -> Option<Aabb> {
@@ -413,7 +492,9 @@ impl Policy {
         let out = self.speed_out;
         let out_max2 = out.lo.abs().max(out.hi.abs()).powi(2);
         let s_hi = k.hi.max(1.0) * norms.lo;
-        let s_lo = ((k.lo.min(1.0) * norms.hi).powi(2) - out_max2).max(0.0).sqrt();
+        let s_lo = ((k.lo.min(1.0) * norms.hi).powi(2) - out_max2)
+            .max(0.0)
+            .sqrt();
         if s_lo > s_hi {
             return None;
         }
@@ -433,22 +514,35 @@ impl Policy {
     /// over a superset of the domain's velocities). Checked on a grid of `S` with the touchdown
     /// at the section end that gives the descent the most room.
     fn descent_cuts_touchdowns(&self, model: &Model) -> bool {
-        let (Some(vy), Some(w)) = (self.touchdowns.speed_range(), self.touchdowns.downward_speed_range()) else {
+        let (Some(vy), Some(w)) = (
+            self.touchdowns.speed_range(),
+            self.touchdowns.downward_speed_range(),
+        ) else {
             return false;
         };
         let g = model.gravity();
         const N: usize = 48;
         for i in 0..=N {
             for j in 0..=N {
-                let v = Vector2::new(vy.lerp(i as Real / N as Real), w.lerp(j as Real / N as Real));
+                let v = Vector2::new(
+                    vy.lerp(i as Real / N as Real),
+                    w.lerp(j as Real / N as Real),
+                );
                 if !self.touchdowns.contains(v) || v.x == 0.0 {
                     continue;
                 }
-                let touchdown_y = if v.x > 0.0 { self.section.end } else { self.section.start };
+                let touchdown_y = if v.x > 0.0 {
+                    self.section.end
+                } else {
+                    self.section.start
+                };
                 let t_fall = v.y / g;
                 let apex_y = touchdown_y - v.x * t_fall;
                 let apex_z = self.surface_height + v.y * v.y / (2.0 * g);
-                if !model.surface().arc_is_free(apex_y, apex_z, v.x, self.surface_height, g) {
+                if !model
+                    .surface()
+                    .arc_is_free(apex_y, apex_z, v.x, self.surface_height, g)
+                {
                     return true;
                 }
             }
@@ -466,7 +560,11 @@ fn disc(k_bound: Real) -> (Real, Real) {
 }
 
 fn min_max(values: &[Real]) -> (Real, Real) {
-    values.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)))
+    values
+        .iter()
+        .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        })
 }
 
 /// The apex reached by the hopper's model from `x` under `u` over the policy's surface.

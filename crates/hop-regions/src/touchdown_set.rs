@@ -30,8 +30,16 @@ impl Edge {
             let c = (vy / r).clamp(-1.0, 1.0);
             Vector2::new(c, (1.0 - c * c).max(0.0).sqrt())
         };
-        let (hi, lo) = if vy_a >= vy_b { (vy_a, vy_b) } else { (vy_b, vy_a) };
-        Edge::Arc { r, from: dir(hi), to: dir(lo) }
+        let (hi, lo) = if vy_a >= vy_b {
+            (vy_a, vy_b)
+        } else {
+            (vy_b, vy_a)
+        };
+        Edge::Arc {
+            r,
+            from: dir(hi),
+            to: dir(lo),
+        }
     }
 
     fn endpoints(&self) -> [Vector2; 2] {
@@ -55,7 +63,11 @@ impl Edge {
             Edge::Segment(a, b) => {
                 let ab = b - a;
                 let len2 = ab.length_squared();
-                let t = if len2 > 0.0 { ((p - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+                let t = if len2 > 0.0 {
+                    ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
                 (a + ab * t - p).length()
             }
             Edge::Arc { r, .. } => {
@@ -109,7 +121,14 @@ pub struct TouchdownSet {
 impl TouchdownSet {
     /// The set `{vy in speed, w >= w_min, r_lo <= |(vy, w)| <= r_hi}`.
     pub fn new(speed: Interval, w_min: Real, r_lo: Real, r_hi: Real) -> Self {
-        let mut set = Self { speed, w_min, r_lo, r_hi, clipped: None, edges: Vec::new() };
+        let mut set = Self {
+            speed,
+            w_min,
+            r_lo,
+            r_hi,
+            clipped: None,
+            edges: Vec::new(),
+        };
         if !(r_hi >= w_min && r_hi >= r_lo && w_min >= 0.0 && r_lo >= 0.0) {
             return set;
         }
@@ -123,8 +142,14 @@ impl TouchdownSet {
         let w_hi = |vy: Real| (r_hi * r_hi - vy * vy).max(0.0).sqrt();
         let w_lo = |vy: Real| w_min.max((r_lo * r_lo - vy * vy).max(0.0).sqrt());
         let mut edges = vec![Edge::arc_between(r_hi, a, b)];
-        edges.push(Edge::Segment(Vector2::new(a, w_lo(a)), Vector2::new(a, w_hi(a))));
-        edges.push(Edge::Segment(Vector2::new(b, w_lo(b)), Vector2::new(b, w_hi(b))));
+        edges.push(Edge::Segment(
+            Vector2::new(a, w_lo(a)),
+            Vector2::new(a, w_hi(a)),
+        ));
+        edges.push(Edge::Segment(
+            Vector2::new(b, w_lo(b)),
+            Vector2::new(b, w_hi(b)),
+        ));
         // Bottom: the inner arc where it lies above w_min, i.e. |vy| < u0, the line elsewhere.
         let u0 = (r_lo * r_lo - w_min * w_min).max(0.0).sqrt();
         if u0 > 0.0 {
@@ -132,9 +157,15 @@ impl TouchdownSet {
                 edges.push(Edge::arc_between(r_lo, inner.lo, inner.hi));
             }
         }
-        for side in [Interval::new(Real::NEG_INFINITY, -u0), Interval::new(u0, Real::INFINITY)] {
+        for side in [
+            Interval::new(Real::NEG_INFINITY, -u0),
+            Interval::new(u0, Real::INFINITY),
+        ] {
             if let Some(line) = clipped.intersect(&side) {
-                edges.push(Edge::Segment(Vector2::new(line.lo, w_min), Vector2::new(line.hi, w_min)));
+                edges.push(Edge::Segment(
+                    Vector2::new(line.lo, w_min),
+                    Vector2::new(line.hi, w_min),
+                ));
             }
         }
         set.edges = edges;
@@ -157,8 +188,14 @@ impl TouchdownSet {
     pub fn downward_speed_range(&self) -> Option<Interval> {
         let c = self.clipped?;
         let max_vy2 = c.lo.abs().max(c.hi.abs()).powi(2);
-        let min_vy2 = if c.contains(0.0) { 0.0 } else { c.lo.abs().min(c.hi.abs()).powi(2) };
-        let lo = self.w_min.max((self.r_lo * self.r_lo - max_vy2).max(0.0).sqrt());
+        let min_vy2 = if c.contains(0.0) {
+            0.0
+        } else {
+            c.lo.abs().min(c.hi.abs()).powi(2)
+        };
+        let lo = self
+            .w_min
+            .max((self.r_lo * self.r_lo - max_vy2).max(0.0).sqrt());
         let hi = (self.r_hi * self.r_hi - min_vy2).max(0.0).sqrt();
         Some(Interval::new(lo, hi))
     }
@@ -166,8 +203,15 @@ impl TouchdownSet {
     /// The range of `|v|` over the set (`None` when empty).
     pub fn norm_range(&self) -> Option<Interval> {
         let c = self.clipped?;
-        let vy_min = if c.contains(0.0) { 0.0 } else { c.lo.abs().min(c.hi.abs()) };
-        Some(Interval::new(self.r_lo.max(vy_min.hypot(self.w_min)), self.r_hi))
+        let vy_min = if c.contains(0.0) {
+            0.0
+        } else {
+            c.lo.abs().min(c.hi.abs())
+        };
+        Some(Interval::new(
+            self.r_lo.max(vy_min.hypot(self.w_min)),
+            self.r_hi,
+        ))
     }
 
     /// `(vy, w)` lies in the set.
@@ -188,17 +232,26 @@ impl TouchdownSet {
         if self.contains(p) {
             return 0.0;
         }
-        self.edges.iter().map(|e| e.min_distance(p)).fold(Real::INFINITY, Real::min)
+        self.edges
+            .iter()
+            .map(|e| e.min_distance(p))
+            .fold(Real::INFINITY, Real::min)
     }
 
     /// `max |v - p|` over the set (`-inf` when empty).
     pub fn max_distance(&self, p: Vector2) -> Real {
-        self.edges.iter().map(|e| e.max_distance(p)).fold(Real::NEG_INFINITY, Real::max)
+        self.edges
+            .iter()
+            .map(|e| e.max_distance(p))
+            .fold(Real::NEG_INFINITY, Real::max)
     }
 
     /// `max l . v` over the set (`-inf` when empty).
     pub fn max_linear(&self, l: Vector2) -> Real {
-        self.edges.iter().map(|e| e.max_linear(l)).fold(Real::NEG_INFINITY, Real::max)
+        self.edges
+            .iter()
+            .map(|e| e.max_linear(l))
+            .fold(Real::NEG_INFINITY, Real::max)
     }
 
     /// `min l . v` over the set (`+inf` when empty).

@@ -29,7 +29,7 @@ pub use figure::{
     Coverage, CrossSection, RunFigure, SliceCoverage, Trajectory, coverage_figures,
     cross_sections_for_run, run_figure,
 };
-pub use table::{PolicyRow, SectionRow, policy_rows, policy_summary, policy_table};
+pub use table::{BoxRow, PolicyRow, SectionRow, policy_rows, policy_summary, policy_table};
 pub use trace::{
     InstanceInfo, TRACE_VERSION, Trace, TraceApex, TraceCrash, TraceInput, TracePolicy, TraceRun,
     trace, trace_json,

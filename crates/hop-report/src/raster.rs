@@ -35,7 +35,7 @@ impl Grid {
     /// rectangle, zero cells or more than [`MAX_CELLS`].
     pub fn new(y: Interval, z: Interval, columns: usize, rows: usize) -> Option<Grid> {
         let finite = y.lo.is_finite() && y.hi.is_finite() && z.lo.is_finite() && z.hi.is_finite();
-        if !finite || !(y.hi > y.lo) || !(z.hi > z.lo) || columns == 0 || rows == 0 {
+        if !finite || y.hi <= y.lo || z.hi <= z.lo || columns == 0 || rows == 0 {
             return None;
         }
         if columns.checked_mul(rows)? > MAX_CELLS {
@@ -288,7 +288,7 @@ impl ColumnIndex {
             }
             let c0 = ((b.y.lo - grid.y0) / grid.dy).floor().max(0.0);
             let c1 = ((b.y.hi - grid.y0) / grid.dy).floor().min(last);
-            if !(c0 <= c1) {
+            if c0.is_nan() || c1.is_nan() || c0 > c1 {
                 continue;
             }
             for bin in &mut bins[c0 as usize..=c1 as usize] {
@@ -309,7 +309,9 @@ impl ColumnIndex {
 /// section).
 pub fn domain_union_raster(model: &Model, policies: &[Policy], grid: &Grid, speed: Real) -> Raster {
     let index = ColumnIndex::new(grid, policies, speed, Policy::domain_box);
-    rasterize_cells(grid, |c, r| in_domain_union(model, policies, &index, grid, c, r, speed))
+    rasterize_cells(grid, |c, r| {
+        in_domain_union(model, policies, &index, grid, c, r, speed)
+    })
 }
 
 /// `G_g = D_g ∩ (∪ G_f)` at `speed` on `grid`: the feasible goals of `policies` that also lie in

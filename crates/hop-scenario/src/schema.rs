@@ -197,6 +197,8 @@ pub struct PlannerDef {
     pub step_cost: Real,
     /// Extra cost of handing over at the edge of the next domain (>= 0).
     pub safety_weight: Real,
+    /// Cost per metre of flight height of the hand-over (>= 0).
+    pub height_weight: Real,
 }
 
 impl Default for PlannerDef {
@@ -205,6 +207,7 @@ impl Default for PlannerDef {
         Self {
             step_cost: o.step_cost,
             safety_weight: o.safety_weight,
+            height_weight: o.height_weight,
         }
     }
 }

@@ -129,7 +129,16 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
     }
     disturbances(&mut c, def);
     c.positive("planner.step_cost", def.planner.step_cost);
-    c.non_negative("planner.safety_weight", def.planner.safety_weight, "a weight");
+    c.non_negative(
+        "planner.safety_weight",
+        def.planner.safety_weight,
+        "a weight",
+    );
+    c.non_negative(
+        "planner.height_weight",
+        def.planner.height_weight,
+        "a weight",
+    );
     if def.max_hops == 0 {
         c.push("max_hops", "0", "must be at least 1");
     }
@@ -198,6 +207,7 @@ fn build(def: &ScenarioDef, params: Params, actual: Terrain, sensed: Terrain) ->
     let planner = PlannerOptions {
         step_cost: def.planner.step_cost,
         safety_weight: def.planner.safety_weight,
+        height_weight: def.planner.height_weight,
     };
     Scenario {
         planner,

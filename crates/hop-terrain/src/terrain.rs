@@ -252,10 +252,26 @@ impl Terrain {
     /// Highest surface over the closed interval `[min(a, b), max(a, b)]`.
     pub fn max_height_over(&self, a: Real, b: Real) -> Real {
         let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
+        self.max_height_between(lo, hi, true, true)
+    }
+
+    /// Highest surface over the interval from `lo` to `hi` (`lo <= hi`), each end included or not.
+    ///
+    /// A piece that meets the interval only at an excluded end does not count, so the open
+    /// interval `(a, b)` of a section sees only the section's own ground even where a wall stands
+    /// at `b`.
+    pub fn max_height_between(
+        &self,
+        lo: Real,
+        hi: Real,
+        include_lo: bool,
+        include_hi: bool,
+    ) -> Real {
         let first = self.all.partition_point(|p| p.end < lo);
         self.all[first..]
             .iter()
-            .take_while(|p| p.start <= hi)
+            .take_while(|p| p.start < hi || (include_hi && p.start == hi))
+            .filter(|p| p.end > lo || (include_lo && p.end == lo))
             .map(|p| p.height)
             .fold(Real::NEG_INFINITY, Real::max)
     }

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use hop_graph::GraphOptions;
-use hop_pipeline::{prepare, selected_names, Prepared, Runs};
+use hop_pipeline::{Prepared, Runs, prepare, selected_names};
 use hop_sim::Outcome;
 
 fn run_file(path: &Path) -> (Prepared, Runs) {
@@ -15,7 +15,11 @@ fn run_file(path: &Path) -> (Prepared, Runs) {
 }
 
 fn scenario(name: &str) -> (Prepared, Runs) {
-    run_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(format!("{name}.ron")))
+    run_file(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenarios")
+            .join(format!("{name}.ron")),
+    )
 }
 
 /// The regression summary of a scenario: selected policies of the reactive run, both outcomes.
@@ -32,7 +36,10 @@ fn summary(p: &Prepared, runs: &Runs) -> String {
             end.yd
         );
     }
-    out += &format!("reactive policies: {}\n", selected_names(&p.generated, &runs.reactive).join(" "));
+    out += &format!(
+        "reactive policies: {}\n",
+        selected_names(&p.generated, &runs.reactive).join(" ")
+    );
     out
 }
 
@@ -54,12 +61,27 @@ fn fig7_follows_the_plan_exactly() {
     let apexes = &runs.reactive.apexes;
     let mut last_priority = f64::INFINITY;
     for pair in apexes.windows(2) {
-        let command = pair[0].command.expect("every apex but the last has a command");
-        let id = command.policy.expect("the reactive controller names its policy");
-        let instance = p.plan.instance(id).expect("selected policies are instantiated");
+        let command = pair[0]
+            .command
+            .expect("every apex but the last has a command");
+        let id = command
+            .policy
+            .expect("the reactive controller names its policy");
+        let instance = p
+            .plan
+            .instance(id)
+            .expect("selected policies are instantiated");
         let error = pair[1].state.max_abs_diff(&instance.goal);
-        assert!(error < 1e-6, "apex after {} misses its goal point by {error}", p.generated.policies[id].name());
-        assert!(instance.priority < last_priority, "priority did not fall at {}", p.generated.policies[id].name());
+        assert!(
+            error < 1e-6,
+            "apex after {} misses its goal point by {error}",
+            p.generated.policies[id].name()
+        );
+        assert!(
+            instance.priority < last_priority,
+            "priority did not fall at {}",
+            p.generated.policies[id].name()
+        );
         last_priority = instance.priority;
     }
     assert_eq!(last_priority, 0.0, "the last instance is a goal policy");
@@ -70,7 +92,15 @@ fn disturbed_scenarios_crash_open_loop_but_not_reactive() {
     for name in ["fig8", "fig9"] {
         let (_, runs) = scenario(name);
         assert_eq!(runs.ideal.outcome, Outcome::ReachedGoal, "{name}: ideal");
-        assert_eq!(runs.reactive.outcome, Outcome::ReachedGoal, "{name}: reactive");
-        assert!(matches!(runs.open_loop.outcome, Outcome::Crashed { .. }), "{name}: open loop {}", runs.open_loop.outcome);
+        assert_eq!(
+            runs.reactive.outcome,
+            Outcome::ReachedGoal,
+            "{name}: reactive"
+        );
+        assert!(
+            matches!(runs.open_loop.outcome, Outcome::Crashed { .. }),
+            "{name}: open loop {}",
+            runs.open_loop.outcome
+        );
     }
 }

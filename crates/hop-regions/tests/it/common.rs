@@ -1,15 +1,25 @@
 //! Terrains and helpers shared by the tests.
 
 use hop_dynamics::{Apex, Params};
-use hop_regions::{generate, GenerationParams, Generated, Model, Policy};
+use hop_regions::{Generated, GenerationParams, Model, Policy, generate};
 use hop_terrain::{PieceSpec, Surface, Terrain};
 
 pub fn ground(start: f64, end: f64, height: f64) -> PieceSpec {
-    PieceSpec { start, end, height, surface: Surface::Ground }
+    PieceSpec {
+        start,
+        end,
+        height,
+        surface: Surface::Ground,
+    }
 }
 
 pub fn hole(start: f64, end: f64, floor: f64) -> PieceSpec {
-    PieceSpec { start, end, height: floor, surface: Surface::Hole }
+    PieceSpec {
+        start,
+        end,
+        height: floor,
+        surface: Surface::Hole,
+    }
 }
 
 /// A named test terrain and the section (by its left end) whose policies the tests look at.
@@ -24,21 +34,37 @@ pub struct Case {
 pub fn cases() -> Vec<Case> {
     let t = |pieces: &[PieceSpec]| Terrain::new(pieces).unwrap();
     vec![
-        Case { name: "flat", terrain: t(&[ground(0.0, 4.0, 0.0)]), section_starts: vec![2.0] },
+        Case {
+            name: "flat",
+            terrain: t(&[ground(0.0, 4.0, 0.0)]),
+            section_starts: vec![2.0],
+        },
         Case {
             name: "step_up_down",
-            terrain: t(&[ground(0.0, 2.0, 0.0), ground(2.0, 3.0, 0.4), ground(3.0, 5.0, -0.2)]),
+            terrain: t(&[
+                ground(0.0, 2.0, 0.0),
+                ground(2.0, 3.0, 0.4),
+                ground(3.0, 5.0, -0.2),
+            ]),
             // First section after the step up, first after the step down (wall behind it).
             section_starts: vec![2.0, 3.0],
         },
         Case {
             name: "hole",
-            terrain: t(&[ground(0.0, 2.0, 0.0), hole(2.0, 2.75, -1.0), ground(2.75, 5.0, 0.0)]),
+            terrain: t(&[
+                ground(0.0, 2.0, 0.0),
+                hole(2.0, 2.75, -1.0),
+                ground(2.75, 5.0, 0.0),
+            ]),
             section_starts: vec![1.75, 2.75],
         },
         Case {
             name: "tall_wall",
-            terrain: t(&[ground(0.0, 2.0, 0.0), ground(2.0, 2.5, 1.2), ground(2.5, 5.0, 0.0)]),
+            terrain: t(&[
+                ground(0.0, 2.0, 0.0),
+                ground(2.0, 2.5, 1.2),
+                ground(2.5, 5.0, 0.0),
+            ]),
             // Right before the wall and right after it.
             section_starts: vec![1.75, 2.5],
         },
@@ -58,7 +84,11 @@ pub fn chosen<'a>(case: &Case, generated: &'a Generated) -> Vec<&'a Policy> {
     generated
         .policies
         .iter()
-        .filter(|p| case.section_starts.iter().any(|s| (p.section().start - s).abs() < 1e-9))
+        .filter(|p| {
+            case.section_starts
+                .iter()
+                .any(|s| (p.section().start - s).abs() < 1e-9)
+        })
         .collect()
 }
 

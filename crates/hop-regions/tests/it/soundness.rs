@@ -19,7 +19,7 @@ const GOALS_PER_POLICY: usize = 256;
 /// Tolerance of every check.
 const TOL: f64 = 1e-9;
 /// RK4 is exact for the parabolic flight: a large step only costs round-off.
-const TIME_STEP: f64 = 5e-3;
+const TIME_STEP: f64 = 2e-2;
 
 /// Totals of one policy's simulations.
 #[derive(Debug, Default, Clone)]
@@ -30,6 +30,8 @@ struct Tally {
     examples: Vec<String>,
     /// The largest distance of a next apex from its goal.
     worst_goal_error: f64,
+    /// The policy's name when no goal could be drawn from its `G_f`.
+    skipped: Option<String>,
 }
 
 /// What a policy's check needs: the case it belongs to, its model and the policy.
@@ -39,6 +41,32 @@ struct Job<'a> {
     model: &'a Model,
     policy: &'a Policy,
     seed: u64,
+}
+
+/// Left ends of the sections next to the chosen ones of the wall cases, one section away from the
+/// wall: their descents and ascents pass close to it.
+fn near_wall_starts(case: &str) -> Vec<f64> {
+    match case {
+        "step_up_down" => vec![1.5, 3.25],
+        "tall_wall" => vec![1.5, 2.75],
+        _ => Vec::new(),
+    }
+}
+
+/// Every stance shift of the policy runs into a wall: from the middle of the section to any
+/// allowed liftoff point the stretch at `z_v` is blocked (or no liftoff point is allowed). Only
+/// such policies may have an empty `G_f`.
+fn stance_blocked(job: &Job<'_>) -> bool {
+    let p = job.policy;
+    let Some(liftoff) = p.liftoff_range() else {
+        return true;
+    };
+    let mid = p.section().span().mid();
+    (0..=16).all(|i| {
+        !job.model
+            .surface()
+            .stretch_is_free(mid, liftoff.lerp(i as f64 / 16.0), p.surface_height())
+    })
 }
 
 /// Simulates one hop from `x` to `goal` with the policy's deadbeat control; `Err` names the
@@ -54,11 +82,22 @@ fn one_hop(job: &Job<'_>, x: Apex, goal: Apex) -> Result<f64, String> {
     });
     let config = SimConfig {
         goal,
-        tolerance: Tolerance { y: TOL, z: TOL, yd: TOL },
+        tolerance: Tolerance {
+            y: TOL,
+            z: TOL,
+            yd: TOL,
+        },
         max_hops: 1,
         time_step: TIME_STEP,
     };
-    let run = simulate(&params, job.terrain, x, &mut controller, &Disturbances::default(), &config);
+    let run = simulate(
+        &params,
+        job.terrain,
+        x,
+        &mut controller,
+        &Disturbances::default(),
+        &config,
+    );
     let u = computed.ok_or("no deadbeat control")?;
     if !p.controls().contains_with(&u, TOL) {
         return Err(format!("control {u:?} outside U {:?}", p.controls()));
@@ -67,19 +106,33 @@ fn one_hop(job: &Job<'_>, x: Apex, goal: Apex) -> Result<f64, String> {
         return Err(format!("crashed at {point:?}: {cause}"));
     }
     let first = run.apexes.first().ok_or("no apex record")?;
-    let td = first.touchdown.ok_or_else(|| format!("no touchdown ({})", run.outcome))?;
+    let td = first
+        .touchdown
+        .ok_or_else(|| format!("no touchdown ({})", run.outcome))?;
     let section = p.section();
     let z_v = section.height + params.leg_length();
     if (td.y - z_v).abs() > TOL || !section.span().contains_with(td.x, TOL) {
-        return Err(format!("touchdown at {td:?}, not on [{}, {}] at z_v = {z_v}", section.start, section.end));
+        return Err(format!(
+            "touchdown at {td:?}, not on [{}, {}] at z_v = {z_v}",
+            section.start, section.end
+        ));
     }
     if first.applied != Some(u) {
-        return Err(format!("applied {:?} differs from the deadbeat control {u:?}", first.applied));
+        return Err(format!(
+            "applied {:?} differs from the deadbeat control {u:?}",
+            first.applied
+        ));
     }
-    let next = run.apexes.get(1).ok_or_else(|| format!("no next apex ({})", run.outcome))?;
+    let next = run
+        .apexes
+        .get(1)
+        .ok_or_else(|| format!("no next apex ({})", run.outcome))?;
     let error = next.state.max_abs_diff(&goal);
     if error > TOL || run.outcome != Outcome::ReachedGoal {
-        return Err(format!("next apex {:?} misses the goal by {error:e} ({})", next.state, run.outcome));
+        return Err(format!(
+            "next apex {:?} misses the goal by {error:e} ({})",
+            next.state, run.outcome
+        ));
     }
     Ok(error)
 }
@@ -88,10 +141,20 @@ fn one_hop(job: &Job<'_>, x: Apex, goal: Apex) -> Result<f64, String> {
 fn check_policy(job: &Job<'_>) -> Tally {
     let mut rng = ChaCha8Rng::seed_from_u64(job.seed);
     let p = job.policy;
-    let goals: Vec<Apex> =
-        (0..GOALS_PER_POLICY).filter_map(|_| p.sample_goal(job.model, &mut rng, 200_000)).collect();
+    // Rejection sampling in the goal box; a policy whose first draw fails has an empty (or
+    // vanishingly small) G_f and is reported, not simulated.
+    let mut goals = Vec::with_capacity(GOALS_PER_POLICY);
+    while goals.len() < GOALS_PER_POLICY {
+        match p.sample_goal(job.model, &mut rng, 200_000) {
+            Some(goal) => goals.push(goal),
+            None => break,
+        }
+    }
     let mut tally = Tally::default();
-    assert!(!goals.is_empty(), "{} {}: no goal sampled in G_f", job.case, p.name());
+    if goals.is_empty() {
+        tally.skipped = Some(format!("{}:{}", job.case, p.name()));
+        return tally;
+    }
     for n in 0..STATES_PER_POLICY {
         let x = p
             .sample_domain(job.model, &mut rng, 1_000_000)
@@ -103,7 +166,11 @@ fn check_policy(job: &Job<'_>) -> Tally {
             Err(why) => {
                 tally.violations += 1;
                 if tally.examples.len() < 3 {
-                    tally.examples.push(format!("{} {}: from {x:?} to {goal:?}: {why}", job.case, p.name()));
+                    tally.examples.push(format!(
+                        "{} {}: from {x:?} to {goal:?}: {why}",
+                        job.case,
+                        p.name()
+                    ));
                 }
             }
         }
@@ -119,7 +186,16 @@ fn one_hop_from_the_domain_reaches_every_feasible_goal() {
     let generated: Vec<_> = models.iter().map(generated).collect();
     let mut jobs = Vec::new();
     for (c, case) in cases.iter().enumerate() {
-        for p in chosen(case, &generated[c]) {
+        // The chosen sections, then the sections one further from the walls.
+        let mut policies = chosen(case, &generated[c]);
+        let extra = near_wall_starts(case.name);
+        policies.extend(
+            generated[c]
+                .policies
+                .iter()
+                .filter(|p| extra.iter().any(|s| (p.section().start - s).abs() < 1e-9)),
+        );
+        for p in policies {
             // Every kind and energy level of the chosen sections is there.
             jobs.push(Job {
                 case: case.name,
@@ -132,7 +208,13 @@ fn one_hop_from_the_domain_reaches_every_feasible_goal() {
     }
     for case in &cases {
         let count = jobs.iter().filter(|j| j.case == case.name).count();
-        assert_eq!(count, 24 * case.section_starts.len(), "{}: policies of the chosen sections", case.name);
+        let sections = case.section_starts.len() + near_wall_starts(case.name).len();
+        assert_eq!(
+            count,
+            24 * sections,
+            "{}: policies of the chosen sections",
+            case.name
+        );
     }
     // Two workers over an atomic job counter: the machine has two cores.
     let next = std::sync::atomic::AtomicUsize::new(0);
@@ -149,18 +231,47 @@ fn one_hop_from_the_domain_reaches_every_feasible_goal() {
                 })
             })
             .collect();
-        workers.into_iter().flat_map(|w| w.join().unwrap()).collect()
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().unwrap())
+            .collect()
     });
     let simulated: usize = tallies.iter().map(|(_, t)| t.simulated).sum();
     let violations: usize = tallies.iter().map(|(_, t)| t.violations).sum();
-    let worst = tallies.iter().map(|(_, t)| t.worst_goal_error).fold(0.0, f64::max);
-    let examples: Vec<&String> = tallies.iter().flat_map(|(_, t)| &t.examples).take(10).collect();
+    let worst = tallies
+        .iter()
+        .map(|(_, t)| t.worst_goal_error)
+        .fold(0.0, f64::max);
+    let skipped: Vec<&String> = tallies
+        .iter()
+        .filter_map(|(_, t)| t.skipped.as_ref())
+        .collect();
+    let examples: Vec<&String> = tallies
+        .iter()
+        .flat_map(|(_, t)| &t.examples)
+        .take(10)
+        .collect();
     println!(
         "soundness by simulation: {simulated} states simulated over {} policies ({STATES_PER_POLICY} each), \
-         {violations} violations, worst next-apex error {worst:e}, {:.1} s",
-        jobs.len(),
-        started.elapsed().as_secs_f64()
+         {violations} violations, worst next-apex error {worst:e}, {:.1} s; \
+         {} policies without a sampled goal: {skipped:?}",
+        jobs.len() - skipped.len(),
+        started.elapsed().as_secs_f64(),
+        skipped.len()
     );
-    assert_eq!(simulated, jobs.len() * STATES_PER_POLICY);
+    assert_eq!(simulated, (jobs.len() - skipped.len()) * STATES_PER_POLICY);
     assert_eq!(violations, 0, "violations, first ones: {examples:#?}");
+    // Only policies whose every stance shift runs into a wall may come without goals.
+    for (i, t) in &tallies {
+        if let Some(name) = &t.skipped {
+            assert!(
+                stance_blocked(&jobs[*i]),
+                "{name}: G_f is empty, but its stance shifts are free"
+            );
+        }
+    }
+    assert!(
+        simulated >= 200 * STATES_PER_POLICY,
+        "too few policies simulated: {simulated}"
+    );
 }

@@ -7,8 +7,10 @@ use hop_dynamics::{Interval, Real};
 use hop_terrain::{Surface, Terrain};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::raster::Rect;
 use crate::{Error, Result};
@@ -16,17 +18,18 @@ use crate::{Error, Result};
 /// The font family every text uses (registered with DejaVu Sans).
 pub(crate) const FONT: &str = "sans-serif";
 
-/// Registers DejaVu Sans (regular and bold) as plotters' `sans-serif` family, once.
+/// Registers DejaVu Sans as plotters' `sans-serif` family, once (other styles fall back to it).
 pub(crate) fn ensure_fonts() -> Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular()).is_ok()
-            && plotters::style::register_font(FONT, FontStyle::Bold, dejavu::sans::bold()).is_ok()
     });
     if ok {
         Ok(())
     } else {
-        Err(Error::Font("DejaVu Sans was rejected by ab_glyph".to_string()))
+        Err(Error::Font(
+            "DejaVu Sans was rejected by ab_glyph".to_string(),
+        ))
     }
 }
 
@@ -94,7 +97,11 @@ impl View {
         for w in points.windows(2) {
             let (a, b) = (w[0], w[1]);
             let finite = a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite();
-            let clipped = if finite { self.clip_segment(a, b) } else { None };
+            let clipped = if finite {
+                self.clip_segment(a, b)
+            } else {
+                None
+            };
             match clipped {
                 Some((p, q)) => {
                     if current.last() != Some(&p) {
@@ -177,7 +184,11 @@ pub(crate) type Chart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// Fills the terrain under its outline (ground light grey, holes dark grey) within the view.
-pub(crate) fn draw_terrain_fill(chart: &mut Chart<'_, '_>, terrain: &Terrain, view: &View) -> Result<()> {
+pub(crate) fn draw_terrain_fill(
+    chart: &mut Chart<'_, '_>,
+    terrain: &Terrain,
+    view: &View,
+) -> Result<()> {
     let rects: Vec<(Rect, RGBColor)> = terrain
         .pieces()
         .iter()
@@ -194,28 +205,63 @@ pub(crate) fn draw_terrain_fill(chart: &mut Chart<'_, '_>, terrain: &Terrain, vi
         })
         .collect();
     chart
-        .draw_series(rects.iter().map(|(r, c)| {
-            Rectangle::new([(r.y.lo, r.z.lo), (r.y.hi, r.z.hi)], c.filled())
-        }))
+        .draw_series(
+            rects
+                .iter()
+                .map(|(r, c)| Rectangle::new([(r.y.lo, r.z.lo), (r.y.hi, r.z.hi)], c.filled())),
+        )
         .map_err(Error::draw)?;
     Ok(())
 }
 
-/// Draws a terrain outline (solid or dashed) within the view.
+/// Draws a terrain outline within the view.
 pub(crate) fn draw_outline(
     chart: &mut Chart<'_, '_>,
     terrain: &Terrain,
     view: &View,
     style: ShapeStyle,
-    dashed: bool,
 ) -> Result<()> {
     let points = outline(terrain, view.z.lo - 1.0);
     for piece in view.clip_polyline(&points) {
-        if dashed {
-            chart
-                .draw_series(std::iter::once(DashedPathElement::new(piece, 7, 5, style)))
-                .map_err(Error::draw)?;
-        } else {
+        chart
+            .draw_series(std::iter::once(PathElement::new(piece, style)))
+            .map_err(Error::draw)?;
+    }
+    Ok(())
+}
+
+/// The virtual surface over the ground pieces of `terrain` raised by `offset` (nothing over
+/// holes): one polyline per run of adjacent ground pieces, with the steps between them.
+pub(crate) fn ground_lines(terrain: &Terrain, offset: Real) -> Vec<Vec<(Real, Real)>> {
+    let mut lines = Vec::new();
+    let mut current: Vec<(Real, Real)> = Vec::new();
+    for p in terrain.pieces() {
+        if p.surface != Surface::Ground {
+            if current.len() >= 2 {
+                lines.push(std::mem::take(&mut current));
+            }
+            current.clear();
+            continue;
+        }
+        let h = p.height + offset;
+        current.push((p.start, h));
+        current.push((p.end, h));
+    }
+    if current.len() >= 2 {
+        lines.push(current);
+    }
+    lines
+}
+
+/// Draws polylines solid within the view.
+pub(crate) fn draw_lines(
+    chart: &mut Chart<'_, '_>,
+    lines: &[Vec<(Real, Real)>],
+    view: &View,
+    style: ShapeStyle,
+) -> Result<()> {
+    for line in lines {
+        for piece in view.clip_polyline(line) {
             chart
                 .draw_series(std::iter::once(PathElement::new(piece, style)))
                 .map_err(Error::draw)?;
@@ -331,6 +377,107 @@ pub(crate) fn tick(v: &f64) -> String {
     }
 }
 
+/// The parts of `other`'s outline where it differs from `base`: horizontal stretches at `other`'s
+/// height where the two heights differ, and the vertical steps of `other` next to them.
+pub(crate) fn differing_outline(base: &Terrain, other: &Terrain) -> Vec<Vec<(Real, Real)>> {
+    let (b0, b1) = base.extent();
+    let (o0, o1) = other.extent();
+    let mut cuts: Vec<Real> = other
+        .pieces()
+        .iter()
+        .chain(base.pieces())
+        .flat_map(|p| [p.start, p.end])
+        .filter(|y| y.is_finite() && *y >= o0 && *y <= o1)
+        .collect();
+    cuts.sort_by(Real::total_cmp);
+    cuts.dedup();
+    // Elementary stretches of `other`'s map with their heights and whether they differ.
+    let stretches: Vec<(Real, Real, Real, bool)> = cuts
+        .windows(2)
+        .filter(|w| w[1] > w[0])
+        .map(|w| {
+            let mid = 0.5 * (w[0] + w[1]);
+            let h = piece_height(other, mid);
+            let off_base = mid < b0 || mid > b1;
+            let differs = off_base || (piece_height(base, mid) - h).abs() > 1e-9;
+            (w[0], w[1], h, differs)
+        })
+        .collect();
+    let mut lines: Vec<Vec<(Real, Real)>> = Vec::new();
+    let mut current: Vec<(Real, Real)> = Vec::new();
+    for (i, &(a, b, h, differs)) in stretches.iter().enumerate() {
+        if !differs {
+            if current.len() >= 2 {
+                lines.push(std::mem::take(&mut current));
+            }
+            current.clear();
+            continue;
+        }
+        if current.is_empty() {
+            // The step up or down from the previous stretch (or from below at the map's end).
+            let before = if i == 0 {
+                None
+            } else {
+                Some(stretches[i - 1].2)
+            };
+            if let Some(hb) = before {
+                current.push((a, hb));
+            }
+        }
+        current.push((a, h));
+        current.push((b, h));
+        let after = stretches.get(i + 1);
+        match after {
+            Some(&(_, _, ha, d)) if !d => current.push((b, ha)),
+            _ => {}
+        }
+    }
+    if current.len() >= 2 {
+        lines.push(current);
+    }
+    lines
+}
+
+/// Height of the piece holding `y` (the right one at a boundary).
+fn piece_height(t: &Terrain, y: Real) -> Real {
+    t.piece_index_at(y)
+        .and_then(|i| t.pieces().get(i))
+        .map_or(t.off_map_height(), |p| p.height)
+}
+
+/// Draws polylines dashed within the view.
+pub(crate) fn draw_dashed(
+    chart: &mut Chart<'_, '_>,
+    lines: &[Vec<(Real, Real)>],
+    view: &View,
+    style: ShapeStyle,
+) -> Result<()> {
+    for line in lines {
+        for piece in view.clip_polyline(line) {
+            chart
+                .draw_series(std::iter::once(DashedPathElement::new(piece, 7, 5, style)))
+                .map_err(Error::draw)?;
+        }
+    }
+    Ok(())
+}
+
+/// The bottom of a view over terrains: 0.3 m under the lowest ground, lower still to show the
+/// floors of holes down to 1.3 m under the lowest ground.
+pub(crate) fn view_bottom(terrains: &[&Terrain]) -> Real {
+    let ground = terrains
+        .iter()
+        .map(|t| ground_range(t).0)
+        .fold(Real::INFINITY, Real::min);
+    let floors = terrains
+        .iter()
+        .flat_map(|t| t.pieces().iter())
+        .filter(|p| p.surface == Surface::Hole)
+        .map(|p| p.height - 0.15)
+        .fold(Real::INFINITY, Real::min);
+    (ground - 0.3).min(floors.max(ground - 1.3))
+}
+
 /// The virtual surfaces of two terrains differ (piece by piece).
 pub(crate) fn differs(a: &Terrain, b: &Terrain) -> bool {
     a.pieces() != b.pieces()
@@ -346,5 +493,9 @@ pub(crate) fn ground_range(t: &Terrain) -> (Real, Real) {
         .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
             (lo.min(p.height), hi.max(p.height))
         });
-    if lo.is_finite() { (lo, hi) } else { t.height_range() }
+    if lo.is_finite() {
+        (lo, hi)
+    } else {
+        t.height_range()
+    }
 }

@@ -5,5 +5,7 @@ mod common;
 mod coverage;
 mod run;
 
-pub use coverage::{Coverage, SliceCoverage, coverage_figures};
+pub use coverage::{
+    COVERAGE_COLUMNS, COVERAGE_ROWS, Coverage, MAX_SPEEDS, SliceCoverage, coverage_figures,
+};
 pub use run::{CrossSection, RunFigure, Trajectory, cross_sections_for_run, run_figure};

@@ -104,17 +104,21 @@ fn view_of(fig: &RunFigure<'_>, l0: Real) -> View {
     let (e0, e1) = fig.actual.extent();
     let (s0, s1) = fig.sensed.extent();
     let (map_lo, map_hi) = (e0.min(s0), e1.max(s1));
-    let (g_lo, g_hi) = common::ground_range(fig.actual);
-    let (sg_lo, sg_hi) = common::ground_range(fig.sensed);
+    let (_, g_hi) = common::ground_range(fig.actual);
+    let (_, sg_hi) = common::ground_range(fig.sensed);
     let mut y = Interval::new(map_lo, map_hi);
-    let mut z_lo = g_lo.min(sg_lo) - 0.3;
+    let mut z_lo = common::view_bottom(&[fig.actual, fig.sensed]);
     let mut z_hi = g_hi.max(sg_hi) + l0 + 0.2;
     let mut include = |(py, pz): (Real, Real)| {
         y = y.hull(&Interval::new(py, py));
         z_hi = z_hi.max(pz);
     };
     for t in &fig.trajectories {
-        t.path.iter().copied().filter_map(finite).for_each(&mut include);
+        t.path
+            .iter()
+            .copied()
+            .filter_map(finite)
+            .for_each(&mut include);
     }
     for a in [fig.start, fig.goal] {
         if a.y.is_finite() && a.z.is_finite() {
@@ -204,39 +208,49 @@ pub fn run_figure(fig: &RunFigure<'_>) -> Result<String> {
             .map_err(Error::draw)?;
 
         draw_terrain_fill(&mut chart, fig.actual, &view)?;
-        draw_outline(&mut chart, fig.actual, &view, GROUND_LINE.stroke_width(2), false)?;
+        draw_outline(&mut chart, fig.actual, &view, GROUND_LINE.stroke_width(2))?;
         let sensed_differs = common::differs(fig.actual, fig.sensed);
         if sensed_differs {
-            draw_outline(&mut chart, fig.sensed, &view, SENSED_LINE.stroke_width(2), true)?;
+            let lines = common::differing_outline(fig.actual, fig.sensed);
+            common::draw_dashed(&mut chart, &lines, &view, SENSED_LINE.stroke_width(2))?;
         }
-        draw_outline(
+        let virtual_lines = common::ground_lines(fig.actual, l0);
+        common::draw_lines(
             &mut chart,
-            &fig.actual.raised(l0),
+            &virtual_lines,
             &view,
             VIRTUAL_LINE.stroke_width(1),
-            false,
         )?;
         draw_rects(&mut chart, &domains, &view, DOMAIN, REGION_ALPHA)?;
         draw_rects(&mut chart, &goals, &view, GOAL, REGION_ALPHA)?;
 
-        let mut entries: Vec<(String, Glyph)> = vec![("actual ground".into(), Glyph::Fill(GROUND_FILL, 1.0))];
-        let holes = fig.actual.pieces().iter().any(|p| {
-            p.surface == Surface::Hole && p.end > view.y.lo && p.start < view.y.hi
-        });
+        let mut entries: Vec<(String, Glyph)> =
+            vec![("actual ground".into(), Glyph::Fill(GROUND_FILL, 1.0))];
+        let holes = fig
+            .actual
+            .pieces()
+            .iter()
+            .any(|p| p.surface == Surface::Hole && p.end > view.y.lo && p.start < view.y.hi);
         if holes {
             entries.push(("hole (no foothold)".into(), Glyph::Fill(HOLE_FILL, 1.0)));
         }
         if sensed_differs {
             entries.push(("sensed ground".into(), Glyph::Dashed(SENSED_LINE, 2)));
         }
-        entries.push(("virtual surface (ground + l0)".into(), Glyph::Line(VIRTUAL_LINE, 1)));
+        entries.push((
+            "virtual surface (ground + l0)".into(),
+            Glyph::Line(VIRTUAL_LINE, 1),
+        ));
 
         for (i, t) in fig.trajectories.iter().enumerate() {
             let colour = trajectory_colour(t.label, i);
             let points: Vec<(Real, Real)> = t.path.iter().map(|v| (v.x, v.y)).collect();
             for piece in view.clip_polyline(&points) {
                 chart
-                    .draw_series(std::iter::once(PathElement::new(piece, colour.stroke_width(2))))
+                    .draw_series(std::iter::once(PathElement::new(
+                        piece,
+                        colour.stroke_width(2),
+                    )))
                     .map_err(Error::draw)?;
             }
             entries.push((t.label.to_string(), Glyph::Line(colour, 3)));
@@ -245,7 +259,10 @@ pub fn run_figure(fig: &RunFigure<'_>) -> Result<String> {
             entries.push(("domain D (active policy)".into(), Glyph::Fill(DOMAIN, 0.45)));
         }
         if !goals.is_empty() {
-            entries.push(("goal set G_f (previous policy)".into(), Glyph::Fill(GOAL, 0.45)));
+            entries.push((
+                "goal set G_f (previous policy)".into(),
+                Glyph::Fill(GOAL, 0.45),
+            ));
         }
 
         let start_colour = BLACK;

@@ -1,1 +1,7 @@
+//! Integration tests of hop-report (one binary).
 
+mod common;
+mod figures;
+mod raster;
+mod table;
+mod trace;

@@ -1,0 +1,217 @@
+//! The SVG figures: well formed, labelled, small; bad input is an error, not a panic.
+
+use hop_dynamics::{Apex, Vector2};
+use hop_report::{
+    CrossSection, Error, RunFigure, Trajectory, coverage_figures, cross_sections_for_run,
+    run_figure,
+};
+
+use crate::common::{
+    GOAL, START, check_svg, crash_run, fixture, labelled_run, open_loop_run, other_terrain,
+};
+
+#[test]
+fn run_figure_is_well_formed_and_labelled() {
+    let f = fixture();
+    let (open, reactive, crash) = (open_loop_run(), labelled_run(), crash_run());
+    let policies = &f.generated.policies;
+    let sections = cross_sections_for_run(&reactive, policies);
+    assert_eq!(sections.len(), reactive.apexes.len() - 1);
+    assert!(sections[0].previous_goal.is_none());
+    assert!(sections[1].previous_goal.is_some());
+    let crash_point = match crash.outcome {
+        hop_sim::Outcome::Crashed { point, .. } => Some(point),
+        _ => None,
+    };
+    let svg = run_figure(&RunFigure {
+        title: "Tiny run & <test>".to_string(),
+        model: &f.model,
+        actual: &f.terrain,
+        sensed: &f.terrain,
+        leg_length: f.params.leg_length(),
+        trajectories: vec![
+            Trajectory {
+                label: "ideal",
+                path: &open.path,
+                crash: None,
+            },
+            Trajectory {
+                label: "open_loop",
+                path: &crash.path,
+                crash: crash_point,
+            },
+            Trajectory {
+                label: "reactive",
+                path: &reactive.path,
+                crash: None,
+            },
+        ],
+        cross_sections: sections,
+        start: START,
+        goal: GOAL,
+    })
+    .expect("draws");
+    let counts = check_svg(&svg);
+    for label in [
+        "reactive",
+        "open_loop",
+        "ideal",
+        "actual ground",
+        "domain D",
+        "goal set G_f",
+        "crash",
+        "y (m)",
+        "z (m)",
+    ] {
+        assert!(svg.contains(label), "legend label {label} missing");
+    }
+    assert!(
+        svg.contains("Tiny run &amp; &lt;test&gt;"),
+        "title not escaped"
+    );
+    assert!(
+        !svg.contains("sensed ground"),
+        "sensed drawn although equal to actual"
+    );
+    assert!(counts.get("rect").copied().unwrap_or(0) > 10, "{counts:?}");
+    assert!(
+        counts.get("polyline").copied().unwrap_or(0) >= 5,
+        "{counts:?}"
+    );
+    assert!(counts.get("text").copied().unwrap_or(0) > 10, "{counts:?}");
+    assert!(svg.contains("font-family=\"sans-serif\""));
+    assert!(svg.len() < 2_000_000, "{} bytes", svg.len());
+}
+
+#[test]
+fn run_figure_draws_the_sensed_ground_when_it_differs_and_stays_small() {
+    let f = fixture();
+    let actual = other_terrain();
+    let reactive = labelled_run();
+    // Thirty cross sections (the same few repeated) must stay well under 2 MB.
+    let mut sections: Vec<CrossSection<'_>> = Vec::new();
+    while sections.len() < 30 {
+        sections.extend(cross_sections_for_run(&reactive, &f.generated.policies));
+    }
+    let svg = run_figure(&RunFigure {
+        title: "sensed".to_string(),
+        model: &f.model,
+        actual: &actual,
+        sensed: &f.terrain,
+        leg_length: 0.4,
+        trajectories: vec![Trajectory {
+            label: "reactive",
+            path: &reactive.path,
+            crash: None,
+        }],
+        cross_sections: sections,
+        start: START,
+        goal: GOAL,
+    })
+    .unwrap();
+    check_svg(&svg);
+    assert!(svg.contains("sensed ground"));
+    assert!(svg.len() < 2_000_000, "{} bytes", svg.len());
+}
+
+#[test]
+fn run_figure_survives_odd_input() {
+    let f = fixture();
+    let weird = [
+        Vector2::new(f64::NAN, 1.0),
+        Vector2::new(0.0, 1.0),
+        Vector2::new(1e6, 1e6),
+        Vector2::new(0.5, f64::INFINITY),
+        Vector2::new(0.6, 0.9),
+    ];
+    let p = &f.generated.policies[0];
+    let svg = run_figure(&RunFigure {
+        title: String::new(),
+        model: &f.model,
+        actual: &f.terrain,
+        sensed: &f.terrain,
+        leg_length: 0.4,
+        trajectories: vec![Trajectory {
+            label: "anything",
+            path: &weird,
+            crash: Some(Vector2::new(f64::NAN, 0.0)),
+        }],
+        cross_sections: vec![CrossSection {
+            speed: f64::NAN,
+            domain: p,
+            previous_goal: Some(p),
+        }],
+        start: Apex::new(f64::NAN, 0.0, 0.0),
+        goal: Apex::new(1e9, -1e9, 0.0),
+    })
+    .unwrap();
+    check_svg(&svg);
+    let bad = run_figure(&RunFigure {
+        title: String::new(),
+        model: &f.model,
+        actual: &f.terrain,
+        sensed: &f.terrain,
+        leg_length: f64::NAN,
+        trajectories: vec![],
+        cross_sections: vec![],
+        start: START,
+        goal: GOAL,
+    });
+    assert!(matches!(bad, Err(Error::InvalidInput(_))));
+}
+
+#[test]
+fn coverage_figures_are_well_formed_with_areas() {
+    let f = fixture();
+    let speeds = [1.0, -2.0, 0.0, 2.0];
+    let c = coverage_figures(&f.model, &f.generated.policies, &f.terrain, &speeds).unwrap();
+    assert_eq!(c.slices.len(), speeds.len());
+    for (s, speed) in c.slices.iter().zip(speeds) {
+        assert_eq!(s.speed, speed);
+        assert!(s.domain_area > 0.1, "{s:?}");
+        assert!(s.goal_area >= 0.0 && s.goal_area <= s.domain_area, "{s:?}");
+    }
+    for (svg, labels) in [
+        (&c.domain_slice, &["D_g", "1.00 m/s", "actual ground"][..]),
+        (&c.domains, &["D_g", "-2.00 m/s", "2.00 m/s", "covered"][..]),
+        (&c.goals, &["G_g", "D_g", "0.00 m/s"][..]),
+    ] {
+        let counts = check_svg(svg);
+        for l in labels {
+            assert!(svg.contains(l), "label {l} missing");
+        }
+        assert!(counts.get("rect").copied().unwrap_or(0) > 50, "{counts:?}");
+        assert!(
+            counts.get("polyline").copied().unwrap_or(0) > 2,
+            "{counts:?}"
+        );
+        assert!(svg.len() < 3_000_000, "{} bytes", svg.len());
+    }
+    // Fig. 5's area is the first slice's.
+    assert!(
+        c.domain_slice
+            .contains(&format!("{:.2} m²", c.slices[0].domain_area))
+    );
+}
+
+#[test]
+fn coverage_rejects_bad_speeds() {
+    let f = fixture();
+    let p = &f.generated.policies;
+    assert!(matches!(
+        coverage_figures(&f.model, p, &f.terrain, &[]),
+        Err(Error::InvalidInput(_))
+    ));
+    assert!(matches!(
+        coverage_figures(&f.model, p, &f.terrain, &[1.0, f64::NAN]),
+        Err(Error::InvalidInput(_))
+    ));
+    assert!(matches!(
+        coverage_figures(&f.model, p, &f.terrain, &[0.0; 33]),
+        Err(Error::InvalidInput(_))
+    ));
+    // No policies at all: empty but valid figures.
+    let c = coverage_figures(&f.model, &[], &f.terrain, &[0.0]).unwrap();
+    assert_eq!(c.slices[0].domain_area, 0.0);
+    check_svg(&c.goals);
+}
