@@ -30,7 +30,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let model = Model::new(scenario.params, &scenario.sensed);
     let generated = generate(&model, &scenario.generation)?;
     let mut speeds = vec![args.speed];
-    speeds.extend(args.speeds.iter().copied());
+    // Fig. 5's speed comes first; Figs. 4 and 6 show every speed once.
+    speeds.extend(args.speeds.iter().copied().filter(|v| *v != args.speed));
     let coverage =
         hop_report::coverage_figures(&model, &generated.policies, &scenario.actual, &speeds)?;
     let name = &scenario.name;

@@ -243,7 +243,8 @@ fn random_graphs_agree_with_the_shortest_paths() {
     let w = e2e();
     let n = w.policies.len();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
-    for round in 0..20 {
+    let mut sizes = Vec::new();
+    for _ in 0..20 {
         let count = rng.random_range(1_000..30_000);
         let mut seen = std::collections::HashSet::new();
         let edges: Vec<Edge> = (0..count)
@@ -273,8 +274,10 @@ fn random_graphs_agree_with_the_shortest_paths() {
         check_plan(w, &graph, &PAPER_GOAL, &options, &a, false);
         check_plan(w, &graph, &PAPER_GOAL, &options, &b, false);
         check_same(&a, &b);
-        assert!(round > 0 || a.len() > 1);
+        sizes.push(a.len());
     }
+    println!("random graphs: instances {sizes:?}");
+    assert!(sizes.iter().filter(|&&s| s > n / 2).count() >= 10, "too few random graphs reach far");
 }
 
 #[test]
