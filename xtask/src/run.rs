@@ -89,11 +89,12 @@ fn print_report(p: &Prepared, runs: &Runs) {
             Outcome::Crashed { .. } | Outcome::Invalid(_) => run.outcome.to_string(),
             _ => String::new(),
         };
-        println!(
+        let line = format!(
             "{label:<10} {:<13} {:>4} {y:>8.3} {z:>7.3} {distance:>9.3}  {detail}",
             run.outcome.name(),
             run.hops()
         );
+        println!("{}", line.trim_end());
     }
     println!();
     println!(

@@ -3,13 +3,18 @@
 use std::sync::OnceLock;
 
 use hop_dynamics::{Apex, Params};
-use hop_graph::{GraphOptions, PreparesGraph, build};
+use hop_graph::{GraphOptions, build};
 use hop_planner::{Plan, PlannerOptions, plan};
 use hop_regions::{GenerationParams, Model, Policy, generate};
 use hop_terrain::{PieceSpec, Surface, Terrain};
 
 fn ground(start: f64, end: f64, height: f64) -> PieceSpec {
-    PieceSpec { start, end, height, surface: Surface::Ground }
+    PieceSpec {
+        start,
+        end,
+        height,
+        surface: Surface::Ground,
+    }
 }
 
 /// The terrain of the end-to-end example (`hop-executive/examples/e2e.rs`): 960 policies.
@@ -39,7 +44,6 @@ pub struct World {
     pub terrain: Terrain,
     pub model: Model,
     pub policies: Vec<Policy>,
-    pub graph: PreparesGraph,
     /// The plan for [`PAPER_GOAL`] with the default options.
     pub plan: Plan,
 }
@@ -49,9 +53,23 @@ pub fn e2e() -> &'static World {
     WORLD.get_or_init(|| {
         let terrain = e2e_terrain();
         let model = Model::new(Params::default(), &terrain);
-        let policies = generate(&model, &GenerationParams::default()).unwrap().policies;
+        let policies = generate(&model, &GenerationParams::default())
+            .unwrap()
+            .policies;
         let graph = build(&model, &policies, &GraphOptions::default(), &|| {});
-        let plan = plan(&model, &policies, &graph, &PAPER_GOAL, &PlannerOptions::default()).unwrap();
-        World { terrain, model, policies, graph, plan }
+        let plan = plan(
+            &model,
+            &policies,
+            &graph,
+            &PAPER_GOAL,
+            &PlannerOptions::default(),
+        )
+        .unwrap();
+        World {
+            terrain,
+            model,
+            policies,
+            plan,
+        }
     })
 }

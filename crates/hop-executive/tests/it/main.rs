@@ -21,7 +21,11 @@ fn states(w: &World, uniform: usize, in_domains: usize, seed: u64) -> Vec<Apex> 
     for _ in 0..uniform {
         let y = rng.random_range(lo - 1.0..hi + 1.0);
         let ground = w.terrain.height_at(y);
-        out.push(Apex::new(y, ground + rng.random_range(0.0..3.5), rng.random_range(-3.0..3.0)));
+        out.push(Apex::new(
+            y,
+            ground + rng.random_range(0.0..3.5),
+            rng.random_range(-3.0..3.0),
+        ));
     }
     let order = w.plan.order();
     while out.len() < uniform + in_domains {
@@ -48,7 +52,12 @@ fn indexed_selection_equals_the_scan_and_the_exact_tests() {
         let chosen = exec.select(x);
         assert_eq!(chosen, exec.select_by_scan(x), "at {x:?}");
         // Independently of boxes and index: the first instance of the order whose domain holds x.
-        let first = w.plan.order().iter().copied().find(|&id| w.policies[id].domain_contains(&w.model, x));
+        let first = w
+            .plan
+            .order()
+            .iter()
+            .copied()
+            .find(|&id| w.policies[id].domain_contains(&w.model, x));
         assert_eq!(chosen, first, "at {x:?}");
         if let Some(id) = chosen {
             hits += 1;
@@ -58,7 +67,10 @@ fn indexed_selection_equals_the_scan_and_the_exact_tests() {
     }
     println!("{} states, {hits} in some instantiated domain", xs.len());
     assert!(hits > xs.len() / 2, "too few states hit a domain: {hits}");
-    assert!(hits < xs.len(), "every state hit: the uniform states are too easy");
+    assert!(
+        hits < xs.len(),
+        "every state hit: the uniform states are too easy"
+    );
 }
 
 #[test]
@@ -75,11 +87,18 @@ fn index_bins_hold_their_candidates_in_priority_order() {
     for i in 0..=steps {
         let y = lo - 2.0 + (hi - lo + 4.0) * i as f64 / steps as f64;
         let c = index.candidates(y);
-        assert!(c.windows(2).all(|p| rank[p[0]] < rank[p[1]]), "bin at {y} not in priority order");
+        assert!(
+            c.windows(2).all(|p| rank[p[0]] < rank[p[1]]),
+            "bin at {y} not in priority order"
+        );
         // Every instance whose domain box spans y is a candidate there.
         for &id in w.plan.order() {
             if w.policies[id].domain_box().is_some_and(|b| b.y.contains(y)) {
-                assert!(c.contains(&id), "{} missing from the bin at {y}", w.policies[id].name());
+                assert!(
+                    c.contains(&id),
+                    "{} missing from the bin at {y}",
+                    w.policies[id].name()
+                );
             }
         }
     }
@@ -96,7 +115,11 @@ fn decisions_are_the_deadbeat_controls_to_the_instance_goals() {
     let mut worst: f64 = 0.0;
     for x in &xs {
         let Some(d) = exec.decide_at(x) else {
-            assert_eq!(exec.select(x), None, "a selected policy without a decision at {x:?}");
+            assert_eq!(
+                exec.select(x),
+                None,
+                "a selected policy without a decision at {x:?}"
+            );
             continue;
         };
         decided += 1;
@@ -105,14 +128,31 @@ fn decisions_are_the_deadbeat_controls_to_the_instance_goals() {
         assert_eq!(Some(d.policy), exec.select(x));
         assert_eq!((d.goal, d.priority), (inst.goal, inst.priority));
         let u = p.control(&w.model, x, &inst.goal).unwrap();
-        assert_eq!(d.control, u, "{}: decision control is not the policy's deadbeat control", p.name());
-        assert!(p.controls().contains_with(&u, 1e-9), "{}: control {u:?} outside U at {x:?}", p.name());
+        assert_eq!(
+            d.control,
+            u,
+            "{}: decision control is not the policy's deadbeat control",
+            p.name()
+        );
+        assert!(
+            p.controls().contains_with(&u, 1e-9),
+            "{}: control {u:?} outside U at {x:?}",
+            p.name()
+        );
         let next = return_map(params, x, &u, p.surface_height()).unwrap();
         let error = next.max_abs_diff(&inst.goal);
         worst = worst.max(error);
-        assert!(error <= 1e-9, "{}: next apex {next:?} misses the goal {:?}", p.name(), inst.goal);
+        assert!(
+            error <= 1e-9,
+            "{}: next apex {next:?} misses the goal {:?}",
+            p.name(),
+            inst.goal
+        );
     }
-    println!("{decided} decisions of {} states, worst model error {worst:e}", xs.len());
+    println!(
+        "{decided} decisions of {} states, worst model error {worst:e}",
+        xs.len()
+    );
     assert!(decided > xs.len() / 2);
 }
 
@@ -121,9 +161,25 @@ fn ideal_run_reaches_the_goal_along_the_plan() {
     let w = e2e();
     let params = *w.model.params();
     let mut exec = Executive::new(&w.model, &w.policies, &w.plan);
-    let config = SimConfig { goal: PAPER_GOAL, max_hops: 60, ..Default::default() };
-    let run = simulate(&params, &w.terrain, PAPER_START, &mut exec, &Disturbances::default(), &config);
-    assert!(run.outcome.is_success(), "{} after {} hops", run.outcome, run.hops());
+    let config = SimConfig {
+        goal: PAPER_GOAL,
+        max_hops: 60,
+        ..Default::default()
+    };
+    let run = simulate(
+        &params,
+        &w.terrain,
+        PAPER_START,
+        &mut exec,
+        &Disturbances::default(),
+        &config,
+    );
+    assert!(
+        run.outcome.is_success(),
+        "{} after {} hops",
+        run.outcome,
+        run.hops()
+    );
     let decisions = exec.decisions();
     let commanded: Vec<_> = run.apexes.iter().filter_map(|r| r.command).collect();
     assert_eq!(decisions.len(), commanded.len());
@@ -131,23 +187,46 @@ fn ideal_run_reaches_the_goal_along_the_plan() {
     let mut last_priority = f64::INFINITY;
     for (n, record) in run.apexes.iter().enumerate() {
         let Some(command) = record.command else {
-            assert_eq!(n + 1, run.apexes.len(), "only the final apex has no command");
+            assert_eq!(
+                n + 1,
+                run.apexes.len(),
+                "only the final apex has no command"
+            );
             continue;
         };
         let d = decisions[n].expect("a decision at every commanded apex");
-        assert_eq!((Some(d.policy), d.control), (command.policy, command.control));
+        assert_eq!(
+            (Some(d.policy), d.control),
+            (command.policy, command.control)
+        );
         let p = &w.policies[d.policy];
         names.push(p.name().to_string());
-        assert!(d.priority < last_priority, "priority {} after {last_priority}", d.priority);
+        assert!(
+            d.priority < last_priority,
+            "priority {} after {last_priority}",
+            d.priority
+        );
         last_priority = d.priority;
         let td = record.touchdown.unwrap();
-        assert!(p.section().span().contains_with(td.x, 1e-9), "{}: touched down at {td:?}", p.name());
+        assert!(
+            p.section().span().contains_with(td.x, 1e-9),
+            "{}: touched down at {td:?}",
+            p.name()
+        );
         let next = run.apexes[n + 1].state;
         let error = next.max_abs_diff(&d.goal);
-        assert!(error <= 1e-6, "hop {n} under {}: apex {next:?} misses the goal point {:?} by {error:e}", p.name(), d.goal);
+        assert!(
+            error <= 1e-6,
+            "hop {n} under {}: apex {next:?} misses the goal point {:?} by {error:e}",
+            p.name(),
+            d.goal
+        );
     }
     assert_eq!(last_priority, 0.0, "the last step is not a goal policy");
     let last = run.final_apex().unwrap().state;
-    assert!(last.max_abs_diff(&PAPER_GOAL) <= 1e-6, "final apex {last:?}");
+    assert!(
+        last.max_abs_diff(&PAPER_GOAL) <= 1e-6,
+        "final apex {last:?}"
+    );
     println!("ideal run: {} hops: {}", run.hops(), names.join(" "));
 }

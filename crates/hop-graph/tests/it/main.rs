@@ -146,6 +146,9 @@ fn uniform(b: &Aabb, rng: &mut ChaCha8Rng) -> Apex {
     b.at([rng.random(), rng.random(), rng.random()])
 }
 
+/// A set's name, its box and its exact membership test.
+type Set<'a> = (&'static str, Option<Aabb>, &'a dyn Fn(&Apex) -> bool);
+
 /// The boxes the pruning uses hold their sets: members of `G_f` (`D`) found by uniform sampling
 /// around the goal (domain) box, independently of it, all lie inside it. Policies without a box
 /// have no member anywhere on the map.
@@ -153,7 +156,7 @@ fn check_boxes(name: &str, w: &World, samples: usize, rng: &mut ChaCha8Rng) -> (
     let whole = map_box(&w.model);
     let (mut goals, mut states) = (0, 0);
     for p in &w.policies {
-        let sets: [(&str, Option<Aabb>, &dyn Fn(&Apex) -> bool); 2] = [
+        let sets: [Set<'_>; 2] = [
             ("G_f", p.goal_box(), &|x| p.goal_contains(&w.model, x)),
             ("D", p.domain_box(), &|x| p.domain_contains(&w.model, x)),
         ];

@@ -277,7 +277,10 @@ fn random_graphs_agree_with_the_shortest_paths() {
         sizes.push(a.len());
     }
     println!("random graphs: instances {sizes:?}");
-    assert!(sizes.iter().filter(|&&s| s > n / 2).count() >= 10, "too few random graphs reach far");
+    assert!(
+        sizes.iter().filter(|&&s| s > n / 2).count() >= 10,
+        "too few random graphs reach far"
+    );
 }
 
 #[test]

@@ -330,3 +330,21 @@ fn every_problem_of_a_file_is_reported() {
     assert_eq!(problems[0].value, "0.8");
     assert_snapshot!(err.to_string());
 }
+
+// --- Planner -------------------------------------------------------------------------------------
+
+#[test]
+fn planner_weights() {
+    assert_snapshot!(problems(&[(
+        "planner",
+        "(step_cost: 0.0, safety_weight: -1.0, height_weight: NaN)"
+    )]));
+}
+
+#[test]
+fn planner_weights_default_individually() {
+    let s = load_with(&[("planner", "(safety_weight: 2.0)")]);
+    assert_eq!(s.planner.safety_weight, 2.0);
+    assert_eq!(s.planner.step_cost, hop_planner::PlannerOptions::default().step_cost);
+    assert_eq!(s.planner.height_weight, hop_planner::PlannerOptions::default().height_weight);
+}
