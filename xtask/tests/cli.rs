@@ -8,11 +8,19 @@ fn root() -> PathBuf {
 }
 
 fn xtask(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xtask")).args(args).current_dir(root()).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
 }
 
 fn text(out: &Output) -> String {
-    format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr))
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -34,17 +42,33 @@ fn check_accepts_the_repository_scenarios() {
     args.extend(files.iter().map(String::as_str));
     let out = xtask(&args);
     assert!(out.status.success(), "{}", text(&out));
-    assert_eq!(text(&out).matches("ok  ").count(), files.len(), "{}", text(&out));
+    assert_eq!(
+        text(&out).matches("ok  ").count(),
+        files.len(),
+        "{}",
+        text(&out)
+    );
 }
 
 #[test]
 fn check_fails_with_line_and_column_on_a_malformed_file_and_goes_on() {
-    let out = xtask(&["check", "scenarios/invalid/missing_comma.ron", "scenarios/missing.ron", "scenarios/fig7.ron"]);
+    let out = xtask(&[
+        "check",
+        "scenarios/invalid/missing_comma.ron",
+        "scenarios/missing.ron",
+        "scenarios/fig7.ron",
+    ]);
     let t = text(&out);
     assert!(!out.status.success(), "{t}");
-    assert!(t.contains("scenarios/invalid/missing_comma.ron:5:5: expected comma"), "{t}");
+    assert!(
+        t.contains("scenarios/invalid/missing_comma.ron:5:5: expected comma"),
+        "{t}"
+    );
     assert!(t.contains("scenarios/missing.ron: cannot read"), "{t}");
-    assert!(t.contains("ok  scenarios/fig7.ron"), "the files after a bad one are still checked: {t}");
+    assert!(
+        t.contains("ok  scenarios/fig7.ron"),
+        "the files after a bad one are still checked: {t}"
+    );
     assert!(t.contains("2 of 3 scenario files failed"), "{t}");
 }
 
@@ -52,15 +76,23 @@ fn check_fails_with_line_and_column_on_a_malformed_file_and_goes_on() {
 fn policies_reports_960_on_the_40_section_scenario() {
     let dir = scratch("policies");
     let json = dir.join("policies.json");
-    let out = xtask(&["policies", "scenarios/fig7.ron", "--json", json.to_str().unwrap()]);
+    let out = xtask(&[
+        "policies",
+        "scenarios/fig7.ron",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
     let t = text(&out);
     assert!(out.status.success(), "{t}");
     assert!(t.contains("960 policies over 40 sections"), "{t}");
-    let table: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let table: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let rows = table.as_array().unwrap();
     assert_eq!(rows.len(), 960);
     assert_eq!(rows[17 * 24 + 2]["name"], "s17.ff.e2");
-    for field in ["id", "name", "section", "kind", "level", "speed_in", "energy", "h_min", "k", "theta", "dy"] {
+    for field in [
+        "id", "name", "section", "kind", "level", "speed_in", "energy", "h_min", "k", "theta", "dy",
+    ] {
         assert!(rows[0].get(field).is_some(), "missing {field}");
     }
 }
@@ -80,19 +112,30 @@ fn run_prints_the_table_and_writes_figure_and_trace() {
     let t = text(&out);
     assert!(out.status.success(), "{t}");
     assert!(t.contains("960 policies on 40 sections"), "{t}");
-    let row = |label: &str| t.lines().find(|l| l.starts_with(label)).unwrap_or_default().to_string();
+    let row = |label: &str| {
+        t.lines()
+            .find(|l| l.starts_with(label))
+            .unwrap_or_default()
+            .to_string()
+    };
     assert!(row("reactive ").contains("reached_goal"), "{t}");
     assert!(row("open_loop ").contains("crashed"), "{t}");
     let svg = std::fs::read_to_string(&figure).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("reactive") && svg.contains("open_loop"));
-    let trace: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&trace).unwrap()).unwrap();
+    let trace: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&trace).unwrap()).unwrap();
     let policies = trace["policies"].as_array().unwrap();
     assert_eq!(policies.len(), 960);
-    for field in ["id", "name", "kind", "y_start", "y_end", "height", "k", "theta", "dy", "priority", "goal"] {
+    for field in [
+        "id", "name", "kind", "y_start", "y_end", "height", "k", "theta", "dy", "priority", "goal",
+    ] {
         assert!(policies[0].get(field).is_some(), "policy field {field}");
     }
     let runs = trace["runs"].as_array().unwrap();
-    let controllers: Vec<&str> = runs.iter().map(|r| r["controller"].as_str().unwrap()).collect();
+    let controllers: Vec<&str> = runs
+        .iter()
+        .map(|r| r["controller"].as_str().unwrap())
+        .collect();
     assert_eq!(controllers, ["reactive", "open_loop"]);
     assert_eq!(runs[0]["outcome"], "reached_goal");
     assert_eq!(runs[1]["outcome"], "crashed");
@@ -100,7 +143,10 @@ fn run_prints_the_table_and_writes_figure_and_trace() {
     for field in ["state", "measured", "policy", "control", "touchdown"] {
         assert!(first.get(field).is_some(), "apex field {field}");
     }
-    assert!(runs[1]["apexes"][0]["policy"].is_null(), "open loop has no policy");
+    assert!(
+        runs[1]["apexes"][0]["policy"].is_null(),
+        "open loop has no policy"
+    );
 }
 
 #[test]

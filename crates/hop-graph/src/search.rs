@@ -154,10 +154,14 @@ fn candidate(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Op
 /// The candidate at `(yd*, z*)` if it lies in both sets, with its depth in `D(to)`.
 fn try_node(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Option<Witness> {
     let x = candidate(model, from, to, yd, z)?;
-    (to.domain_contains(model, &x) && from.goal_contains(model, &x)).then(|| Witness {
-        state: x,
-        depth: to.safety_depth(model, &x),
-    })
+    // A witness on the boundary of D(to) (depth 0, e.g. the slice yd* = 0 where a forward goal
+    // set meets a backward domain) has no volume around it: no safe hand-over, no edge.
+    (to.domain_contains(model, &x) && from.goal_contains(model, &x))
+        .then(|| Witness {
+            state: x,
+            depth: to.safety_depth(model, &x),
+        })
+        .filter(|w| w.depth > 0.0)
 }
 
 /// Searches `G_f(from) ∩ D(to)` for its deepest point in `D(to)`; `None` when none was found.

@@ -11,6 +11,16 @@ pub enum Error {
         /// The offending value, formatted.
         value: String,
     },
+    /// The map and the section length would make too many policies.
+    #[error(
+        "the map would get about {estimate:.0} policies, more than the limit of {limit}: use longer sections"
+    )]
+    TooManyPolicies {
+        /// Estimated number of policies.
+        estimate: f64,
+        /// The limit, [`crate::MAX_POLICIES`].
+        limit: usize,
+    },
 }
 
 /// The regions crate's result type.

@@ -11,6 +11,9 @@ use crate::params::{GenerationParams, Kind};
 use crate::policy::{Envelope, Model, Policy, PolicySpec, Section};
 use crate::{Error, Result};
 
+/// The largest number of policies [`generate`] makes (a guard against a tiny section length).
+pub const MAX_POLICIES: usize = 1_000_000;
+
 /// Why (part of) a ground piece got no section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Skipped {
@@ -168,6 +171,21 @@ pub fn sections(model: &Model, params: &GenerationParams) -> (Vec<Section>, Vec<
 /// Generates every policy of the map: per section, the six kinds times the energy levels.
 pub fn generate(model: &Model, params: &GenerationParams) -> Result<Generated> {
     params.validate()?;
+    let ground: Real = model
+        .ground()
+        .pieces()
+        .iter()
+        .filter(|p| p.surface == Surface::Ground)
+        .map(|p| p.length())
+        .sum();
+    let estimate =
+        ground / params.section_length * (Kind::ALL.len() * params.energy_levels.len()) as Real;
+    if !(estimate <= MAX_POLICIES as Real) {
+        return Err(Error::TooManyPolicies {
+            estimate,
+            limit: MAX_POLICIES,
+        });
+    }
     let (sections, skipped) = sections(model, params);
     let fastest = params
         .forward_speed

@@ -3,7 +3,7 @@
 //! length `l0`) on which the controllable ball bounces; and exact free-space queries for the
 //! ballistic arcs of the planner's model.
 //!
-//! Conventions (see `docs/terrain.md`):
+//! Conventions (see `docs/method.md`):
 //! - Pieces are contiguous and sorted; a gap between two given pieces is filled with a hole whose
 //!   floor is [`HOLE_DEPTH`] below the lower neighbour. Beyond both ends of the map lies a hole of
 //!   the same depth below the lowest piece.

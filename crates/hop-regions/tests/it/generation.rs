@@ -100,3 +100,18 @@ fn neighbouring_energy_levels_overlap() {
         }
     }
 }
+
+#[test]
+fn a_tiny_section_length_is_refused_not_allocated() {
+    let terrain = hop_terrain::Terrain::new(&[ground(0.0, 10.0, 0.0)]).unwrap();
+    let m = model(&terrain);
+    let p = GenerationParams {
+        section_length: 1e-9,
+        ..Default::default()
+    };
+    let e = generate(&m, &p).unwrap_err();
+    assert!(
+        e.to_string().contains("too many") || e.to_string().contains("more than the limit"),
+        "{e}"
+    );
+}

@@ -345,6 +345,12 @@ fn planner_weights() {
 fn planner_weights_default_individually() {
     let s = load_with(&[("planner", "(safety_weight: 2.0)")]);
     assert_eq!(s.planner.safety_weight, 2.0);
-    assert_eq!(s.planner.step_cost, hop_planner::PlannerOptions::default().step_cost);
-    assert_eq!(s.planner.height_weight, hop_planner::PlannerOptions::default().height_weight);
+    assert_eq!(
+        s.planner.step_cost,
+        hop_planner::PlannerOptions::default().step_cost
+    );
+    assert_eq!(
+        s.planner.height_weight,
+        hop_planner::PlannerOptions::default().height_weight
+    );
 }
