@@ -11,32 +11,9 @@ use hop_graph::{GraphOptions, build};
 use hop_planner::{PlannerOptions, plan};
 use hop_regions::{GenerationParams, Model, generate};
 use hop_sim::{Disturbances, SimConfig, simulate};
-use hop_terrain::{PieceSpec, Surface, Terrain};
-
-/// The 960-policy terrain of the end-to-end example.
-fn e2e_terrain() -> Terrain {
-    let g = |start, end, height| PieceSpec {
-        start,
-        end,
-        height,
-        surface: Surface::Ground,
-    };
-    Terrain::new(&[
-        g(0.0, 1.75, 0.0),
-        g(1.75, 2.5, 0.25),
-        g(3.0, 4.5, 0.1),
-        g(4.5, 5.0, -0.2),
-        g(5.0, 5.75, 0.45),
-        g(5.75, 6.5, 0.2),
-        g(7.0, 8.5, 0.0),
-        g(8.5, 9.0, 0.6),
-        g(9.5, 11.5, 0.0),
-    ])
-    .expect("valid terrain")
-}
 
 fn decisions(c: &mut Criterion) {
-    let terrain = e2e_terrain();
+    let terrain = hop_fixtures::paper_terrain();
     let params = Params::default();
     let model = Model::new(params, &terrain);
     let policies = generate(&model, &GenerationParams::default())

@@ -6,31 +6,8 @@ use std::time::Duration;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use hop_dynamics::{Apex, Interval, Params};
 use hop_regions::{Aabb, GenerationParams, Model, Policy, generate};
-use hop_terrain::{PieceSpec, Surface, Terrain};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-/// The 960-policy terrain of the end-to-end example.
-fn e2e_terrain() -> Terrain {
-    let g = |start, end, height| PieceSpec {
-        start,
-        end,
-        height,
-        surface: Surface::Ground,
-    };
-    Terrain::new(&[
-        g(0.0, 1.75, 0.0),
-        g(1.75, 2.5, 0.25),
-        g(3.0, 4.5, 0.1),
-        g(4.5, 5.0, -0.2),
-        g(5.0, 5.75, 0.45),
-        g(5.75, 6.5, 0.2),
-        g(7.0, 8.5, 0.0),
-        g(8.5, 9.0, 0.6),
-        g(9.5, 11.5, 0.0),
-    ])
-    .expect("valid terrain")
-}
 
 /// Half the points inside the set (drawn by `sample`), half uniform in the box grown by half its
 /// size on every side (mostly outside).
@@ -60,7 +37,7 @@ fn mix(
 }
 
 fn membership(c: &mut Criterion) {
-    let model = Model::new(Params::default(), &e2e_terrain());
+    let model = Model::new(Params::default(), &hop_fixtures::paper_terrain());
     let policies = generate(&model, &GenerationParams::default())
         .expect("generation")
         .policies;
@@ -99,7 +76,7 @@ fn membership(c: &mut Criterion) {
 }
 
 fn generation(c: &mut Criterion) {
-    let model = Model::new(Params::default(), &e2e_terrain());
+    let model = Model::new(Params::default(), &hop_fixtures::paper_terrain());
     let params = GenerationParams::default();
     c.bench_function("generate_960_policies", |b| {
         b.iter(|| {

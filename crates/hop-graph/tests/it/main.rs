@@ -26,7 +26,7 @@ fn bits(e: &Edge) -> (usize, usize, [u64; 3], u64, u64) {
 fn the_graph_does_not_depend_on_the_thread_count() {
     for (name, terrain, shared) in [
         ("small", small_terrain(), small()),
-        ("e2e", e2e_terrain(), e2e()),
+        ("e2e", hop_fixtures::paper_terrain(), e2e()),
     ] {
         let single = World::new(&terrain, Some(1));
         let (a, b) = (single.graph.edges(), shared.graph.edges());

@@ -104,3 +104,12 @@ fn disturbed_scenarios_crash_open_loop_but_not_reactive() {
         );
     }
 }
+
+#[test]
+fn the_fixture_terrain_is_the_fig7_scenario() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig7.ron");
+    let scenario = hop_scenario::load("fig7.ron", &std::fs::read_to_string(path).unwrap()).unwrap();
+    assert_eq!(scenario.actual, hop_fixtures::paper_terrain());
+    assert_eq!(scenario.start, hop_fixtures::PAPER_START);
+    assert_eq!(scenario.goal, hop_fixtures::PAPER_GOAL);
+}

@@ -2,25 +2,9 @@
 
 use hop_dynamics::{Apex, Params};
 use hop_regions::{Generated, GenerationParams, Model, Policy, generate};
-use hop_terrain::{PieceSpec, Surface, Terrain};
+use hop_terrain::{PieceSpec, Terrain};
 
-pub fn ground(start: f64, end: f64, height: f64) -> PieceSpec {
-    PieceSpec {
-        start,
-        end,
-        height,
-        surface: Surface::Ground,
-    }
-}
-
-pub fn hole(start: f64, end: f64, floor: f64) -> PieceSpec {
-    PieceSpec {
-        start,
-        end,
-        height: floor,
-        surface: Surface::Hole,
-    }
-}
+pub use hop_fixtures::{ground, hole};
 
 /// A named test terrain and the section (by its left end) whose policies the tests look at.
 pub struct Case {
