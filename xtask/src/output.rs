@@ -19,7 +19,8 @@ pub fn write_file(path: &Path, text: &str, what: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn crash_point(run: &Run) -> Option<hop_dynamics::Vector2> {
+/// Where a run crashed, if it did.
+pub fn crash_point(run: &Run) -> Option<hop_dynamics::Vector2> {
     match run.outcome {
         Outcome::Crashed { point, .. } => Some(point),
         _ => None,

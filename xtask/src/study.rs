@@ -6,7 +6,10 @@ use hop_graph::GraphOptions;
 use hop_pipeline::prepare;
 use hop_sim::Outcome;
 
+use hop_report::{RunFigure, Trajectory, run_figure};
+
 use crate::common::{load_scenario, progress_bar};
+use crate::output::{crash_point, write_file};
 
 /// Arguments of `study`.
 #[derive(Debug, clap::Args)]
@@ -20,6 +23,9 @@ pub struct Args {
     /// First seed.
     #[arg(long, default_value_t = 1)]
     first_seed: u64,
+    /// Write a figure of the first 20 seeds' trajectories here; default `out/<scenario>-study.svg`.
+    #[arg(long, value_name = "OUT.svg")]
+    figure: Option<PathBuf>,
 }
 
 /// Plans once, then runs the reactive and open-loop controllers for every seed.
@@ -54,5 +60,42 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     for r in runs.iter().filter(|r| !r.reactive.outcome.is_success()) {
         println!("  seed {}: reactive {}", r.seed, r.reactive.outcome);
     }
+    let s = &prepared.scenario;
+    let shown = &runs[..runs.len().min(20)];
+    let mut trajectories = Vec::new();
+    for r in shown {
+        trajectories.push(Trajectory {
+            label: "open_loop",
+            path: &r.open_loop.path,
+            crash: crash_point(&r.open_loop),
+        });
+    }
+    for r in shown {
+        trajectories.push(Trajectory {
+            label: "reactive",
+            path: &r.reactive.path,
+            crash: crash_point(&r.reactive),
+        });
+    }
+    let figure = RunFigure {
+        title: format!(
+            "{}: {} seeds, reactive (blue) and open loop (red)",
+            s.name,
+            shown.len()
+        ),
+        model: &prepared.model,
+        actual: &s.actual,
+        sensed: &s.sensed,
+        leg_length: s.params.leg_length(),
+        trajectories,
+        cross_sections: Vec::new(),
+        start: s.start,
+        goal: s.goal,
+    };
+    let path = args
+        .figure
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("out/{}-study.svg", s.name)));
+    write_file(&path, &run_figure(&figure)?, "figure")?;
     Ok(())
 }

@@ -253,7 +253,10 @@ pub fn run_figure(fig: &RunFigure<'_>) -> Result<String> {
                     )))
                     .map_err(Error::draw)?;
             }
-            entries.push((t.label.to_string(), Glyph::Line(colour, 3)));
+            // One legend entry per label (a study draws many runs of each controller).
+            if !entries.iter().any(|(label, _)| label == t.label) {
+                entries.push((t.label.to_string(), Glyph::Line(colour, 3)));
+            }
         }
         if !domains.is_empty() {
             entries.push(("domain D (active policy)".into(), Glyph::Fill(DOMAIN, 0.45)));
