@@ -21,15 +21,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let text = match std::fs::read_to_string(path) {
             Ok(text) => text,
             Err(e) => {
-                println!("{name}: cannot read: {e}");
+                crate::say!("{name}: cannot read: {e}");
                 failed += 1;
                 continue;
             }
         };
         match hop_scenario::load(&name, &text) {
-            Ok(scenario) => println!("ok  {name}  ({})", scenario.summary()),
+            Ok(scenario) => crate::say!("ok  {name}  ({})", scenario.summary()),
             Err(e) => {
-                println!("{e}");
+                crate::say!("{e}");
                 failed += 1;
             }
         }

@@ -35,14 +35,18 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let coverage =
         hop_report::coverage_figures(&model, &generated.policies, &scenario.actual, &speeds)?;
     let name = &scenario.name;
-    println!(
+    crate::say!(
         "{:>10} {:>16} {:>22}",
-        "speed m/s", "domains area m2", "goals in domains m2"
+        "speed m/s",
+        "domains area m2",
+        "goals in domains m2"
     );
     for slice in &coverage.slices {
-        println!(
+        crate::say!(
             "{:>10.2} {:>16.3} {:>22.3}",
-            slice.speed, slice.domain_area, slice.goal_area
+            slice.speed,
+            slice.domain_area,
+            slice.goal_area
         );
     }
     write_file(

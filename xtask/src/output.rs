@@ -15,7 +15,7 @@ use crate::common::ensure_parent;
 pub fn write_file(path: &Path, text: &str, what: &str) -> anyhow::Result<()> {
     ensure_parent(path)?;
     std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))?;
-    println!("wrote {what}: {}", path.display());
+    crate::say!("wrote {what}: {}", path.display());
     Ok(())
 }
 

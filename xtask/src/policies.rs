@@ -23,7 +23,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.file)?;
     let model = Model::new(scenario.params, &scenario.sensed);
     let generated = generate(&model, &scenario.generation)?;
-    print!("{}", hop_report::policy_summary(&generated));
+    crate::say_raw!("{}", hop_report::policy_summary(&generated));
     if let Some(path) = &args.json {
         let table = serde_json::to_string_pretty(&hop_report::policy_table(&generated.policies))?;
         write_file(path, &table, "policy table")?;

@@ -55,7 +55,7 @@ fn scenario_policy_estimate(s: &hop_scenario::Scenario) -> u64 {
 fn print_report(p: &Prepared, runs: &Runs) {
     let s = &p.scenario;
     let stats = p.graph.stats();
-    println!(
+    crate::say!(
         "scenario {}: {} policies on {} sections, {} prepares edges ({} pairs searched), {} instances planned",
         s.name,
         p.generated.policies.len(),
@@ -65,17 +65,22 @@ fn print_report(p: &Prepared, runs: &Runs) {
         p.plan.len()
     );
     let t = &p.timings;
-    println!(
+    crate::say!(
         "time: generate {}, graph {}, plan {}, simulate {}",
         seconds(t.generate),
         seconds(t.graph),
         seconds(t.plan),
         seconds(t.simulate)
     );
-    println!();
-    println!(
+    crate::say!();
+    crate::say!(
         "{:<10} {:<13} {:>4} {:>8} {:>7} {:>9}  detail",
-        "controller", "outcome", "hops", "end y", "end z", "to goal"
+        "controller",
+        "outcome",
+        "hops",
+        "end y",
+        "end z",
+        "to goal"
     );
     for (label, run) in [
         ("ideal", &runs.ideal),
@@ -94,10 +99,10 @@ fn print_report(p: &Prepared, runs: &Runs) {
             run.outcome.name(),
             run.hops()
         );
-        println!("{}", line.trim_end());
+        crate::say!("{}", line.trim_end());
     }
-    println!();
-    println!(
+    crate::say!();
+    crate::say!(
         "reactive policy sequence: {}",
         selected_names(&p.generated, &runs.reactive).join(" ")
     );

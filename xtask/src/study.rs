@@ -35,21 +35,25 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let prepared = prepare(scenario, &GraphOptions::default(), &|| bar.inc(1))?;
     bar.finish_and_clear();
     let runs = prepared.study(args.first_seed, args.seeds);
-    println!(
+    crate::say!(
         "scenario {}: {} seeds from {}",
         prepared.scenario.name,
         runs.len(),
         args.first_seed
     );
-    println!(
+    crate::say!(
         "{:<10} {:>12} {:>8} {:>10} {:>11}",
-        "controller", "reached_goal", "crashed", "no_policy", "out_of_hops"
+        "controller",
+        "reached_goal",
+        "crashed",
+        "no_policy",
+        "out_of_hops"
     );
     let reactive: Vec<&Outcome> = runs.iter().map(|r| &r.reactive.outcome).collect();
     let open_loop: Vec<&Outcome> = runs.iter().map(|r| &r.open_loop.outcome).collect();
     for (label, outcomes) in [("reactive", &reactive), ("open_loop", &open_loop)] {
         let count = |name: &str| outcomes.iter().filter(|o| o.name() == name).count();
-        println!(
+        crate::say!(
             "{label:<10} {:>12} {:>8} {:>10} {:>11}",
             count("reached_goal"),
             count("crashed"),
@@ -58,7 +62,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
     }
     for r in runs.iter().filter(|r| !r.reactive.outcome.is_success()) {
-        println!("  seed {}: reactive {}", r.seed, r.reactive.outcome);
+        crate::say!("  seed {}: reactive {}", r.seed, r.reactive.outcome);
     }
     let s = &prepared.scenario;
     let shown = &runs[..runs.len().min(20)];

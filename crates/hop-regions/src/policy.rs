@@ -199,7 +199,9 @@ impl Policy {
             goal_box: None,
         };
         policy.domain_box = policy.compute_domain_box(g);
-        policy.goal_box = policy.compute_goal_box(g);
+        policy.goal_box = policy
+            .compute_goal_box(g)
+            .filter(|_| policy.some_stance_shift_is_free(model));
         policy.goal_exact = !policy.descent_cuts_touchdowns(model);
         policy
     }
@@ -341,6 +343,23 @@ impl Policy {
             .is_some_and(|v| self.velocity_feasible(v))
     }
 
+    /// Some allowed liftoff point can be reached by stance shifts in free space (else `G_f` is
+    /// empty: for example forward steps on the last section before a step up, whose `dy >= 0`
+    /// pushes the body into the wall). The shortest shift is the easiest: the liftoff point of the
+    /// allowed range nearest the section.
+    fn some_stance_shift_is_free(&self, model: &Model) -> bool {
+        let Some(range) = self.liftoff_range() else {
+            return false;
+        };
+        let span = self.section.span();
+        let nearest = match span.intersect(&range) {
+            Some(both) => both.mid(),
+            None if range.lo > span.hi => range.lo,
+            None => range.hi,
+        };
+        self.stance_shift_is_free(model.surface(), nearest)
+    }
+
     /// The stance shifts from every touchdown point of `D` to `liftoff_y` stay in free space.
     ///
     /// Touchdowns of `D` fill the section `[a, b]` except an end where a higher piece stands
@@ -348,9 +367,9 @@ impl Policy {
     /// `liftoff_y`, closed at `liftoff_y`.
     fn stance_shift_is_free(&self, surface: &Terrain, liftoff_y: Real) -> bool {
         let (a, b) = (self.section.start, self.section.end);
-        let max = if liftoff_y > b {
+        let max = if liftoff_y >= b {
             surface.max_height_between(a, liftoff_y, false, true)
-        } else if liftoff_y < a {
+        } else if liftoff_y <= a {
             surface.max_height_between(liftoff_y, b, true, false)
         } else {
             surface.max_height_between(a, b, false, false)
