@@ -1,5 +1,5 @@
 //! Integration tests of `hop-dynamics`: every closed form of the model notes
-//! (`/work/shared/design/model.md`) against independent computations (a numerical integrator, a
+//! (`../shared/design/model.md`) against independent computations (a numerical integrator, a
 //! tangential/normal bounce, bisection), and the paper's errata. Index: `docs/model-checks.md`.
 
 mod common;
