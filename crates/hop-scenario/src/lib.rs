@@ -29,3 +29,4 @@ mod validate;
 
 pub use error::{Problem, Result, ScenarioError};
 pub use scenario::{Scenario, load, parse};
+pub use validate::MAX_HOPS;

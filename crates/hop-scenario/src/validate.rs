@@ -141,6 +141,12 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
     );
     if def.max_hops == 0 {
         c.push("max_hops", "0", "must be at least 1");
+    } else if def.max_hops > MAX_HOPS {
+        c.push(
+            "max_hops",
+            def.max_hops.to_string(),
+            format!("must be at most {MAX_HOPS} (a run of that many hops takes minutes)"),
+        );
     }
     c.positive("time_step", def.time_step);
 
@@ -154,6 +160,9 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
         }),
     }
 }
+
+/// The largest `max_hops` a scenario may ask for.
+pub const MAX_HOPS: usize = 10_000;
 
 /// Assembles the library values of a scenario whose every value was checked.
 fn build(def: &ScenarioDef, params: Params, actual: Terrain, sensed: Terrain) -> Scenario {

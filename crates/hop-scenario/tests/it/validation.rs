@@ -354,3 +354,8 @@ fn planner_weights_default_individually() {
         hop_planner::PlannerOptions::default().height_weight
     );
 }
+
+#[test]
+fn absurd_hop_limit() {
+    assert_snapshot!(problems(&[("max_hops", "1000000000")]));
+}
