@@ -31,6 +31,11 @@ pub fn load_scenario(path: &Path) -> anyhow::Result<hop_scenario::Scenario> {
     Ok(hop_scenario::load(&name, &text)?)
 }
 
+/// The number of policies a scenario will get: one progress step of the graph build each.
+pub fn policy_estimate(s: &hop_scenario::Scenario) -> u64 {
+    (s.ground_sections() * 6 * s.generation.energy_levels.len()) as u64
+}
+
 /// A progress bar on stderr (hidden when stderr is not a terminal).
 pub fn progress_bar(len: u64, what: &str) -> ProgressBar {
     let bar = ProgressBar::new(len);

@@ -7,7 +7,7 @@ use hop_graph::GraphOptions;
 use hop_pipeline::{Prepared, Runs, prepare, selected_names};
 use hop_sim::{Outcome, Run};
 
-use crate::common::{load_scenario, progress_bar, seconds};
+use crate::common::{load_scenario, policy_estimate, progress_bar, seconds};
 
 /// Arguments of `run`.
 #[derive(Debug, clap::Args)]
@@ -30,7 +30,7 @@ pub struct Args {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.file)?;
     let name = scenario.name.clone();
-    let bar = progress_bar(scenario_policy_estimate(&scenario), "prepares graph");
+    let bar = progress_bar(policy_estimate(&scenario), "prepares graph");
     let options = GraphOptions {
         threads: args.threads,
         ..GraphOptions::default()
@@ -46,10 +46,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .unwrap_or_else(|| PathBuf::from(format!("out/{name}.svg")));
     crate::output::write_run_outputs(&prepared, &runs, &figure, args.trace.as_deref())?;
     Ok(())
-}
-
-fn scenario_policy_estimate(s: &hop_scenario::Scenario) -> u64 {
-    (s.ground_sections() * 6 * s.generation.energy_levels.len()) as u64
 }
 
 fn print_report(p: &Prepared, runs: &Runs) {

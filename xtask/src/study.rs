@@ -8,7 +8,7 @@ use hop_sim::Outcome;
 
 use hop_report::{RunFigure, Trajectory, run_figure};
 
-use crate::common::{load_scenario, progress_bar};
+use crate::common::{load_scenario, policy_estimate, progress_bar};
 use crate::output::{crash_point, write_file};
 
 /// Arguments of `study`.
@@ -31,7 +31,7 @@ pub struct Args {
 /// Plans once, then runs the reactive and open-loop controllers for every seed.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.file)?;
-    let bar = progress_bar(0, "prepares graph");
+    let bar = progress_bar(policy_estimate(&scenario), "prepares graph");
     let prepared = prepare(scenario, &GraphOptions::default(), &|| bar.inc(1))?;
     bar.finish_and_clear();
     let runs = prepared.study(args.first_seed, args.seeds);
