@@ -113,3 +113,31 @@ fn the_fixture_terrain_is_the_fig7_scenario() {
     assert_eq!(scenario.start, hop_fixtures::PAPER_START);
     assert_eq!(scenario.goal, hop_fixtures::PAPER_GOAL);
 }
+
+#[test]
+fn robust_scenario_reactive_survives_every_seed_open_loop_none() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/robust.ron");
+    let scenario =
+        hop_scenario::load("robust.ron", &std::fs::read_to_string(path).unwrap()).unwrap();
+    let prepared = prepare(scenario, &GraphOptions::default(), &|| {}).unwrap();
+    let runs = prepared.study(1, 40);
+    for r in &runs {
+        assert_eq!(
+            r.reactive.outcome,
+            Outcome::ReachedGoal,
+            "seed {}: reactive {}",
+            r.seed,
+            r.reactive.outcome
+        );
+        assert!(
+            !r.open_loop.outcome.is_success(),
+            "seed {}: open loop reached the goal",
+            r.seed
+        );
+    }
+    // The seeds really differ.
+    assert_ne!(
+        runs[0].reactive.apexes[1].state,
+        runs[1].reactive.apexes[1].state
+    );
+}
