@@ -5,26 +5,16 @@
 //! lives in `hop-pipeline`.
 
 use hop_dynamics::Apex;
-use hop_terrain::{PieceSpec, Surface, Terrain};
+use hop_terrain::{PieceSpec, Terrain};
 
 /// A ground piece `[start, end]` at `height`.
 pub fn ground(start: f64, end: f64, height: f64) -> PieceSpec {
-    PieceSpec {
-        start,
-        end,
-        height,
-        surface: Surface::Ground,
-    }
+    PieceSpec::ground(start, end, height)
 }
 
 /// A hole `[start, end]` with its floor at `floor`.
 pub fn hole(start: f64, end: f64, floor: f64) -> PieceSpec {
-    PieceSpec {
-        start,
-        end,
-        height: floor,
-        surface: Surface::Hole,
-    }
+    PieceSpec::hole(start, end, floor)
 }
 
 /// The pieces of the paper-like terrain (`scenarios/fig7.ron`): 11.5 m, three holes, two walls.

@@ -29,6 +29,28 @@ pub struct PieceSpec {
     pub surface: Surface,
 }
 
+impl PieceSpec {
+    /// A ground piece (a foothold) `[start, end]` at `height`.
+    pub const fn ground(start: Real, end: Real, height: Real) -> Self {
+        Self {
+            start,
+            end,
+            height,
+            surface: Surface::Ground,
+        }
+    }
+
+    /// A hole `[start, end]` whose floor is at `floor`.
+    pub const fn hole(start: Real, end: Real, floor: Real) -> Self {
+        Self {
+            start,
+            end,
+            height: floor,
+            surface: Surface::Hole,
+        }
+    }
+}
+
 /// One flat piece of a validated terrain: `[start, end]` at `height`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Piece {

@@ -253,6 +253,24 @@ pub(crate) fn ground_lines(terrain: &Terrain, offset: Real) -> Vec<Vec<(Real, Re
     lines
 }
 
+/// Draws the mesh and the axes (`y (m)`, `z (m)`) of a terrain chart.
+pub(crate) fn draw_axes(chart: &mut Chart<'_, '_>, y_labels: usize) -> Result<()> {
+    chart
+        .configure_mesh()
+        .x_desc("y (m)")
+        .y_desc("z (m)")
+        .x_labels(16)
+        .y_labels(y_labels)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 17))
+        .bold_line_style(BLACK.mix(0.07))
+        .light_line_style(TRANSPARENT)
+        .draw()
+        .map_err(Error::draw)
+}
+
 /// Draws polylines solid within the view.
 pub(crate) fn draw_lines(
     chart: &mut Chart<'_, '_>,

@@ -10,7 +10,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::common::{
     self, DOMAIN, FONT, GOAL, GROUND_FILL, GROUND_LINE, Glyph, HOLE_FILL, VIRTUAL_LINE, View,
-    draw_legend, draw_outline, draw_rects, draw_terrain_fill, ensure_fonts, tick,
+    draw_axes, draw_legend, draw_outline, draw_rects, draw_terrain_fill, ensure_fonts,
 };
 use crate::raster::{Grid, Raster, union_rasters};
 use crate::{Error, Result};
@@ -297,20 +297,7 @@ impl Scene<'_> {
         let mut chart = builder
             .build_cartesian_2d(view.y.lo..view.y.hi, view.z.lo..view.z.hi)
             .map_err(Error::draw)?;
-        chart
-            .configure_mesh()
-            .x_desc("y (m)")
-            .y_desc("z (m)")
-            .x_labels(16)
-            .y_labels(6)
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
-            .label_style((FONT, 15))
-            .axis_desc_style((FONT, 17))
-            .bold_line_style(BLACK.mix(0.07))
-            .light_line_style(TRANSPARENT)
-            .draw()
-            .map_err(Error::draw)?;
+        draw_axes(&mut chart, 6)?;
         draw_terrain_fill(&mut chart, self.actual, view)?;
         draw_outline(&mut chart, self.actual, view, GROUND_LINE.stroke_width(2))?;
         let virtual_lines = common::ground_lines(self.model.surface(), 0.0);

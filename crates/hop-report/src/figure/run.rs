@@ -8,8 +8,8 @@ use plotters::prelude::*;
 
 use super::common::{
     self, DOMAIN, FONT, GOAL, GROUND_FILL, GROUND_LINE, Glyph, HOLE_FILL, SENSED_LINE,
-    VIRTUAL_LINE, View, draw_legend, draw_outline, draw_rects, draw_terrain_fill, ensure_fonts,
-    tick, trajectory_colour,
+    VIRTUAL_LINE, View, draw_axes, draw_legend, draw_outline, draw_rects, draw_terrain_fill,
+    ensure_fonts, trajectory_colour,
 };
 use crate::raster::{CROSS_SECTION_CELL, Rect, domain_raster, goal_raster};
 use crate::{Error, Result};
@@ -192,20 +192,7 @@ pub fn run_figure(fig: &RunFigure<'_>) -> Result<String> {
             .y_label_area_size(62)
             .build_cartesian_2d(view.y.lo..view.y.hi, view.z.lo..view.z.hi)
             .map_err(Error::draw)?;
-        chart
-            .configure_mesh()
-            .x_desc("y (m)")
-            .y_desc("z (m)")
-            .x_labels(16)
-            .y_labels(8)
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
-            .label_style((FONT, 15))
-            .axis_desc_style((FONT, 17))
-            .bold_line_style(BLACK.mix(0.07))
-            .light_line_style(TRANSPARENT)
-            .draw()
-            .map_err(Error::draw)?;
+        draw_axes(&mut chart, 8)?;
 
         draw_terrain_fill(&mut chart, fig.actual, &view)?;
         draw_outline(&mut chart, fig.actual, &view, GROUND_LINE.stroke_width(2))?;

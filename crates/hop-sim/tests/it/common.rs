@@ -2,7 +2,7 @@
 
 use hop_dynamics::{Apex, Control, Params, Real, Vector2};
 use hop_sim::{Disturbances, ReplayController, Run, SimConfig, Tolerance, simulate};
-use hop_terrain::{PieceSpec, Surface, Terrain};
+use hop_terrain::{PieceSpec, Terrain};
 
 /// The default hopper: 1 kg, g = 9.81, l0 = 0.4.
 pub fn params() -> Params {
@@ -11,22 +11,12 @@ pub fn params() -> Params {
 
 /// A ground piece `[start, end]` at `height`.
 pub fn ground(start: Real, end: Real, height: Real) -> PieceSpec {
-    PieceSpec {
-        start,
-        end,
-        height,
-        surface: Surface::Ground,
-    }
+    PieceSpec::ground(start, end, height)
 }
 
 /// A hole `[start, end]` with its floor at `height`.
 pub fn hole(start: Real, end: Real, height: Real) -> PieceSpec {
-    PieceSpec {
-        start,
-        end,
-        height,
-        surface: Surface::Hole,
-    }
+    PieceSpec::hole(start, end, height)
 }
 
 /// A validated terrain from `specs`.

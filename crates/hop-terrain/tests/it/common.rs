@@ -6,21 +6,11 @@ use hop_terrain::{PieceSpec, Surface, Terrain};
 pub const G: Real = 9.81;
 
 pub fn ground(start: Real, end: Real, height: Real) -> PieceSpec {
-    PieceSpec {
-        start,
-        end,
-        height,
-        surface: Surface::Ground,
-    }
+    PieceSpec::ground(start, end, height)
 }
 
 pub fn hole(start: Real, end: Real, height: Real) -> PieceSpec {
-    PieceSpec {
-        start,
-        end,
-        height,
-        surface: Surface::Hole,
-    }
+    PieceSpec::hole(start, end, height)
 }
 
 /// The next representable float above `x` (finite `x`).
