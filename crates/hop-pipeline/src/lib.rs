@@ -20,15 +20,28 @@ use hop_regions::{Generated, Model};
 use hop_scenario::Scenario;
 use hop_sim::{Disturbances, Run, simulate};
 
-/// What can stop a scenario from running.
+/// What can stop a scenario from running. Each variant prints its cause once, in its own
+/// message, and has no separate `source` (so that `{:#}` chains do not print it twice).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Error {
     /// Policy generation rejected the parameters.
     #[error("policy generation: {0}")]
-    Regions(#[from] hop_regions::Error),
+    Regions(hop_regions::Error),
     /// The planner could not plan (for example a goal in no feasible goal set).
     #[error("planning: {0}")]
-    Planner(#[from] hop_planner::Error),
+    Planner(hop_planner::Error),
+}
+
+impl From<hop_regions::Error> for Error {
+    fn from(e: hop_regions::Error) -> Self {
+        Error::Regions(e)
+    }
+}
+
+impl From<hop_planner::Error> for Error {
+    fn from(e: hop_planner::Error) -> Self {
+        Error::Planner(e)
+    }
 }
 
 /// The pipeline's result type.

@@ -12,7 +12,7 @@ use hop_regions::{Model, Policy};
 pub enum Error {
     /// No policy's feasible goal set holds the goal.
     #[error(
-        "no policy can stop at the goal (y = {}, z = {}, yd = {}): it lies in no feasible goal set",
+        "no policy can reach the goal (y = {:?}, z = {:?}, yd = {:?}): it lies in no feasible goal set",
         .goal.y, .goal.z, .goal.yd
     )]
     GoalNotFeasible {

@@ -12,6 +12,9 @@ pub struct Problem {
     pub value: String,
     /// What is wrong with it.
     pub message: String,
+    /// Line and column (1-based) where the field is written, when the text was available and the
+    /// field is written in it (a defaulted field has none; the nearest written section is used).
+    pub location: Option<(usize, usize)>,
 }
 
 impl Problem {
@@ -25,6 +28,7 @@ impl Problem {
             field: field.into(),
             value: value.into(),
             message: message.into(),
+            location: None,
         }
     }
 }
@@ -95,7 +99,10 @@ impl fmt::Display for ProblemLines<'_> {
             if i > 0 {
                 f.write_str("\n")?;
             }
-            write!(f, "{}: {}", self.source_name, p)?;
+            match p.location {
+                Some((line, column)) => write!(f, "{}:{line}:{column}: {p}", self.source_name)?,
+                None => write!(f, "{}: {}", self.source_name, p)?,
+            }
         }
         Ok(())
     }

@@ -23,10 +23,15 @@
 
 mod error;
 mod format;
+mod locate;
+mod rules;
 mod scenario;
 pub mod schema;
 mod validate;
 
 pub use error::{Problem, Result, ScenarioError};
+pub use format::{SIGNIFICANT_DIGITS, sig};
+pub use rules::{Limits, THETA_SLACK, WorkEstimate};
 pub use scenario::{Scenario, load, parse};
+pub use schema::LimitsDef;
 pub use validate::MAX_HOPS;

@@ -7,8 +7,9 @@ use hop_sim::{Disturbances, SimConfig};
 use hop_terrain::{Surface, Terrain};
 
 use crate::format::rounded;
+use crate::rules::{Limits, WorkEstimate};
 use crate::schema::ScenarioDef;
-use crate::{Result, ScenarioError, validate};
+use crate::{Problem, Result, ScenarioError, validate};
 
 /// A validated scenario, made of library types.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,20 +38,60 @@ pub struct Scenario {
     pub disturbances: Disturbances,
     /// Weights of the planner's cost function.
     pub planner: PlannerOptions,
+    /// The limits the scenario was validated against (its `limits` section).
+    pub limits: Limits,
+    /// The work the scenario asks for, as validation estimated it.
+    pub work: WorkEstimate,
+    /// What validation accepted with a change (e.g. a `theta` bound rounded to pi/2), to show.
+    pub notes: Vec<Problem>,
 }
 
 /// Parses and validates a scenario. `source_name` (usually the file's path) prefixes every
-/// message; `text` is the file's content.
+/// message; `text` is the file's content (a leading UTF-8 byte-order mark is skipped).
 ///
 /// Syntax and type errors give `source:line:column: what was expected`; validation errors list
-/// every problem of the file, one per line, as `source: field = value: what is wrong`.
+/// every problem of the file, one per line, as `source:line:column: field = value: what is
+/// wrong` (the line and column of the field where it is written; without them for a field left
+/// to its default). Notes on what was accepted with a change are in [`Scenario::notes`], located
+/// the same way.
 pub fn load(source_name: &str, text: &str) -> Result<Scenario> {
     let def = parse(source_name, text)?;
-    validate::validate(source_name, &def)
+    let text = strip_bom(text);
+    match validate::validate(source_name, &def) {
+        Ok(mut scenario) => {
+            locate_all(text, &mut scenario.notes);
+            Ok(scenario)
+        }
+        Err(ScenarioError::Invalid {
+            source_name,
+            mut problems,
+        }) => {
+            locate_all(text, &mut problems);
+            Err(ScenarioError::Invalid {
+                source_name,
+                problems,
+            })
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// Sets the location of every problem from its field path.
+fn locate_all(text: &str, problems: &mut [Problem]) {
+    for p in problems {
+        p.location = crate::locate::locate(text, &p.field);
+    }
+}
+
+/// The text without a leading UTF-8 byte-order mark (editors on Windows write one).
+fn strip_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
 /// Parses the text into the raw schema, without validating the values.
 pub fn parse(source_name: &str, text: &str) -> Result<ScenarioDef> {
+    // The BOM is one char: columns of the first line stay right when counted without it.
+    let text = strip_bom(text);
     let options =
         ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
     options.from_str(text).map_err(|e| {
@@ -59,9 +100,32 @@ pub fn parse(source_name: &str, text: &str) -> Result<ScenarioDef> {
             source_name: source_name.to_owned(),
             line,
             column,
-            message: lower_first(&e.code.to_string()),
+            message: syntax_message(text, &e),
         }
     })
+}
+
+/// ron's message, made clearer where it misleads: a tuple `(0.2, 1.2, 0.0)` where a struct with
+/// named fields belongs reads as `found invalid std identifier "0.2"`.
+fn syntax_message(text: &str, e: &ron::error::SpannedError) -> String {
+    let message = lower_first(&e.code.to_string());
+    let (line, column) = skip_blanks(text, &e.span);
+    let at: String = text
+        .split('\n')
+        .nth(line.saturating_sub(1))
+        .map(|l| l.chars().skip(column.saturating_sub(1)).collect())
+        .unwrap_or_default();
+    let looks_like_value = at
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_digit() || matches!(c, '-' | '+' | '.' | '(' | '['));
+    if message.contains("identifier") && looks_like_value {
+        format!(
+            "expected a field name, found a value: a struct here has named fields, e.g. `(y: 0.2, z: 1.2, yd: 0.0)`, not a tuple `(0.2, 1.2, 0.0)` (ron: {message})"
+        )
+    } else {
+        message
+    }
 }
 
 /// The start of the error's span, moved past the blanks ron's span may begin with (the span of a

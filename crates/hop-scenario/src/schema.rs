@@ -57,6 +57,38 @@ pub struct ScenarioDef {
     /// Integration step of the simulator, s.
     #[serde(default = "default_time_step")]
     pub time_step: Real,
+    /// Bounds on the work the scenario may ask for (default: [`LimitsDef::default`]).
+    #[serde(default)]
+    pub limits: LimitsDef,
+}
+
+/// `limits: (policies: 20000, simulation_steps: 100000000)`: how much work validation lets a
+/// scenario ask for. Raise them knowingly: the defaults keep `cargo xtask run` within about a
+/// minute and a gigabyte.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "Limits", default, deny_unknown_fields)]
+pub struct LimitsDef {
+    /// Largest estimated number of policies (sections x 6 kinds x energy levels).
+    pub policies: u64,
+    /// Largest estimated number of integration steps of a run: the ideal, reactive and open-loop
+    /// runs of `max_hops` hops of the longest possible flight each.
+    pub simulation_steps: u64,
+}
+
+impl LimitsDef {
+    /// Default of `limits.policies`.
+    pub const POLICIES: u64 = 20_000;
+    /// Default of `limits.simulation_steps`.
+    pub const SIMULATION_STEPS: u64 = 100_000_000;
+}
+
+impl Default for LimitsDef {
+    fn default() -> Self {
+        Self {
+            policies: Self::POLICIES,
+            simulation_steps: Self::SIMULATION_STEPS,
+        }
+    }
 }
 
 fn default_max_hops() -> usize {

@@ -9,6 +9,7 @@ use hop_sim::{ActuationError, Disturbances, MeasurementNoise, SimConfig, Toleran
 use hop_terrain::{HOLE_DEPTH, PieceSpec, Surface, Terrain};
 
 use crate::format::{num, range};
+use crate::rules::{self, Limits, THETA_SLACK, WorkEstimate};
 use crate::schema::{PieceDef, PoliciesDef, Range, ScenarioDef, StateDef};
 use crate::{Problem, Result, Scenario, ScenarioError};
 
@@ -18,14 +19,25 @@ const MAX_GUST_COMPONENTS: usize = 1024;
 /// Slack for comparisons against bounds the user writes as decimals (pi/2, section lengths).
 const SLACK: Real = 1e-12;
 
-/// Collects problems.
+/// Collects problems (and notes: what was accepted with a change, such as rounding).
 #[derive(Debug, Default)]
-struct Checker {
-    problems: Vec<Problem>,
+pub(crate) struct Checker {
+    pub(crate) problems: Vec<Problem>,
+    pub(crate) notes: Vec<Problem>,
 }
 
 impl Checker {
-    fn push(
+    /// A note: accepted, but said.
+    pub(crate) fn note(
+        &mut self,
+        field: impl Into<String>,
+        value: impl Into<String>,
+        message: impl Into<String>,
+    ) {
+        self.notes.push(Problem::new(field, value, message));
+    }
+
+    pub(crate) fn push(
         &mut self,
         field: impl Into<String>,
         value: impl Into<String>,
@@ -90,6 +102,7 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
     if def.name.trim().is_empty() {
         c.push("name", format!("{:?}", def.name), "must not be empty");
     }
+    rules::text_fields(&mut c, def);
     let params = model(&mut c, def);
     let actual = terrain(&mut c, "terrain", &def.terrain);
     let sensed = match &def.sensed_terrain {
@@ -150,14 +163,38 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
     }
     c.positive("time_step", def.time_step);
 
+    let sensed_field = if def.sensed_terrain.is_some() {
+        "sensed_terrain"
+    } else {
+        "terrain"
+    };
+    let invalid = |problems| ScenarioError::Invalid {
+        source_name: source_name.to_owned(),
+        problems,
+    };
     match (params, actual, sensed) {
         (Some(params), Some(actual), Some(sensed)) if c.problems.is_empty() => {
-            Ok(build(def, params, actual, sensed))
+            // Bounded work, then the libraries' own first steps (see `rules`).
+            let work = rules::work(
+                &mut c,
+                def,
+                params.gravity(),
+                params.leg_length(),
+                (&actual, &sensed),
+                sensed_field,
+            );
+            if !c.problems.is_empty() {
+                return Err(invalid(c.problems));
+            }
+            let scenario = build(def, params, actual, sensed, work, c.notes);
+            let problems = rules::dry_run(&scenario, sensed_field);
+            if problems.is_empty() {
+                Ok(scenario)
+            } else {
+                Err(invalid(problems))
+            }
         }
-        _ => Err(ScenarioError::Invalid {
-            source_name: source_name.to_owned(),
-            problems: c.problems,
-        }),
+        _ => Err(invalid(c.problems)),
     }
 }
 
@@ -165,7 +202,14 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
 pub const MAX_HOPS: usize = 10_000;
 
 /// Assembles the library values of a scenario whose every value was checked.
-fn build(def: &ScenarioDef, params: Params, actual: Terrain, sensed: Terrain) -> Scenario {
+fn build(
+    def: &ScenarioDef,
+    params: Params,
+    actual: Terrain,
+    sensed: Terrain,
+    work: WorkEstimate,
+    notes: Vec<Problem>,
+) -> Scenario {
     let iv = |(lo, hi): Range| Interval::new(lo, hi);
     let p = &def.policies;
     let generation = GenerationParams {
@@ -175,7 +219,8 @@ fn build(def: &ScenarioDef, params: Params, actual: Terrain, sensed: Terrain) ->
         apex_height: iv(p.apex_height),
         energy_levels: p.energy_levels.iter().copied().map(iv).collect(),
         k: iv(p.k),
-        theta: iv(p.theta),
+        // Bounds beyond pi/2 by rounding only (see `rules::theta_rounding`) are taken as pi/2.
+        theta: Interval::new(p.theta.0.max(-FRAC_PI_2), p.theta.1.min(FRAC_PI_2)),
         exit_shift: iv(p.exit_shift),
         stop_shift: iv(p.stop_shift),
     };
@@ -231,6 +276,12 @@ fn build(def: &ScenarioDef, params: Params, actual: Terrain, sensed: Terrain) ->
         goal,
         sim,
         disturbances,
+        limits: Limits {
+            policies: def.limits.policies,
+            simulation_steps: def.limits.simulation_steps,
+        },
+        work,
+        notes,
     }
 }
 
@@ -473,6 +524,7 @@ fn policies(c: &mut Checker, p: &PoliciesDef) -> CheckedPolicies {
             "needs at least one energy level",
         );
     }
+    rules::energy_levels_non_negative(c, p);
     for (i, &level) in p.energy_levels.iter().enumerate() {
         let field = format!("policies.energy_levels[{i}]");
         if let (Some(r), Some(h)) = (c.range(&field, level), apex_height) {
@@ -499,12 +551,17 @@ fn policies(c: &mut Checker, p: &PoliciesDef) -> CheckedPolicies {
         }
     }
     if let Some(r) = c.range("policies.theta", p.theta) {
-        if r.lo < -FRAC_PI_2 - SLACK || r.hi > FRAC_PI_2 + SLACK {
+        if r.lo < -FRAC_PI_2 - THETA_SLACK || r.hi > FRAC_PI_2 + THETA_SLACK {
             c.push(
                 "policies.theta",
                 range(p.theta),
-                "must lie within [-pi/2, pi/2] = (-1.5707963267948966, 1.5707963267948966)",
+                format!(
+                    "must lie within [-pi/2, pi/2] = (-1.5707963267948966, 1.5707963267948966), up to a rounding slack of {}",
+                    num(THETA_SLACK)
+                ),
             );
+        } else {
+            rules::theta_rounding(c, p);
         }
     }
     for (field, shift) in [

@@ -96,7 +96,7 @@ fn defaults_fill_every_optional_part() {
 #[test]
 fn fields_of_optional_sections_default_one_by_one() {
     let s = load_with(&[
-        ("policies", "(k: (0.6, 1.8), energy_levels: [(0.2, 3.0)])"),
+        ("policies", "(k: (0.45, 1.8), energy_levels: [(0.2, 0.8)])"),
         ("goal_tolerance", "(y: 0.1)"),
         (
             "disturbances",
@@ -107,8 +107,8 @@ fn fields_of_optional_sections_default_one_by_one() {
     assert_eq!(
         s.generation,
         GenerationParams {
-            k: Interval::new(0.6, 1.8),
-            energy_levels: vec![Interval::new(0.2, 3.0)],
+            k: Interval::new(0.45, 1.8),
+            energy_levels: vec![Interval::new(0.2, 0.8)],
             ..default
         }
     );

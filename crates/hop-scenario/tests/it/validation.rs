@@ -324,7 +324,12 @@ fn every_problem_of_a_file_is_reported() {
     assert!(
         err.to_string()
             .lines()
-            .all(|l| l.starts_with("scenarios/invalid/many_problems.ron: "))
+            .all(|l| l.starts_with("scenarios/invalid/many_problems.ron:"))
+    );
+    // Every problem of that file names a field written in it: each has its line and column.
+    assert!(
+        problems.iter().all(|p| p.location.is_some()),
+        "{problems:#?}"
     );
     assert_eq!(problems[0].field, "terrain[1].start");
     assert_eq!(problems[0].value, "0.8");
