@@ -27,8 +27,12 @@ pub fn sig_digits(x: Real, digits: usize) -> String {
     let digits = digits.max(1);
     // Rounding in decimal, through the exponent form, then the shortest round trip.
     let text = format!("{:.*e}", digits - 1, x);
-    let r: Real = text.parse().unwrap_or(x);
-    format!("{:?}", r + 0.0)
+    let r: Real = text.parse::<Real>().unwrap_or(x) + 0.0;
+    if r != 0.0 && !(1e-5..1e9).contains(&r.abs()) {
+        format!("{r:e}")
+    } else {
+        format!("{r:?}")
+    }
 }
 
 /// A number in a message: [`SIGNIFICANT_DIGITS`] significant digits.
@@ -72,5 +76,7 @@ mod tests {
         assert_eq!(rounded(-5e-324, 3), "-5e-324");
         assert_eq!(count(18446744073709551615u64 as f64), "1.84467e19");
         assert_eq!(count(960.0), "960");
+        assert_eq!(sig(66360200000.0), "6.63602e10");
+        assert_eq!(sig(1e-7), "1e-7");
     }
 }

@@ -63,8 +63,8 @@ pub(crate) fn text_fields(c: &mut Checker, def: &ScenarioDef) {
             "name",
             format!("{:?}", def.name),
             format!(
-                "must not contain control characters (found {:?})",
-                bad.escape_unicode().to_string()
+                "must not contain control characters (found {})",
+                bad.escape_unicode()
             ),
         );
     }
@@ -77,8 +77,8 @@ pub(crate) fn text_fields(c: &mut Checker, def: &ScenarioDef) {
             "description",
             "",
             format!(
-                "must not contain control characters other than line breaks and tabs (found {:?})",
-                bad.escape_unicode().to_string()
+                "must not contain control characters other than line breaks and tabs (found {})",
+                bad.escape_unicode()
             ),
         );
     }

@@ -121,7 +121,7 @@ fn syntax_message(text: &str, e: &ron::error::SpannedError) -> String {
         .is_some_and(|c| c.is_ascii_digit() || matches!(c, '-' | '+' | '.' | '(' | '['));
     if message.contains("identifier") && looks_like_value {
         format!(
-            "expected a field name, found a value: a struct here has named fields, e.g. `(y: 0.2, z: 1.2, yd: 0.0)`, not a tuple `(0.2, 1.2, 0.0)` (ron: {message})"
+            "expected a field name, found a value: a struct here has named fields, e.g. `(y: 0.2, z: 1.2, yd: 0.0)`, not a tuple `(0.2, 1.2, 0.0)`"
         )
     } else {
         message

@@ -1,6 +1,8 @@
 //! Integration tests of scenario loading: defaults, the example, every validation rule, syntax
 //! error positions, and every scenario of the repository.
 
+mod fuzz;
+mod gate;
 mod syntax;
 mod validation;
 
