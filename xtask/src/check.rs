@@ -27,7 +27,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
         };
         match hop_scenario::load(&name, &text) {
-            Ok(scenario) => crate::say!("ok  {name}  ({})", scenario.summary()),
+            Ok(scenario) => {
+                crate::say!("ok  {name}  ({})", scenario.summary());
+                for n in &scenario.notes {
+                    match n.location {
+                        Some((line, column)) => {
+                            crate::say!("    note: {name}:{line}:{column}: {n}")
+                        }
+                        None => crate::say!("    note: {name}: {n}"),
+                    }
+                }
+            }
             Err(e) => {
                 crate::say!("{e}");
                 failed += 1;

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use hop_regions::{Model, generate};
 
-use crate::common::load_scenario;
+use crate::common::{load_scenario, output_stem};
 use crate::output::write_file;
 
 /// Arguments of `coverage`.
@@ -34,7 +34,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     speeds.extend(args.speeds.iter().copied().filter(|v| *v != args.speed));
     let coverage =
         hop_report::coverage_figures(&model, &generated.policies, &scenario.actual, &speeds)?;
-    let name = &scenario.name;
+    let name = output_stem(&args.file);
     crate::say!(
         "{:>10} {:>16} {:>22}",
         "speed m/s",

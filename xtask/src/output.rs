@@ -9,7 +9,7 @@ use hop_report::{
 };
 use hop_sim::{Outcome, Run};
 
-use crate::common::ensure_parent;
+use crate::common::{ensure_parent, xml_text};
 
 /// Writes `text` to `path`, creating its folder; says where it went.
 pub fn write_file(path: &Path, text: &str, what: &str) -> anyhow::Result<()> {
@@ -37,7 +37,7 @@ pub fn write_run_outputs(
     let s = &p.scenario;
     let policies = &p.generated.policies;
     let fig = RunFigure {
-        title: format!("{}: {}", s.name, s.description),
+        title: xml_text(&format!("{}: {}", s.name, s.description)),
         model: &p.model,
         actual: &s.actual,
         sensed: &s.sensed,

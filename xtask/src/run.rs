@@ -7,7 +7,9 @@ use hop_graph::GraphOptions;
 use hop_pipeline::{Prepared, Runs, prepare, selected_names};
 use hop_sim::{Outcome, Run};
 
-use crate::common::{load_scenario, policy_estimate, progress_bar, seconds};
+use crate::common::{
+    capped_threads, default_output, load_scenario, policy_estimate, progress_bar, seconds,
+};
 
 /// Arguments of `run`.
 #[derive(Debug, clap::Args)]
@@ -18,10 +20,10 @@ pub struct Args {
     /// Write the trace (JSON, see docs/trace.md) here.
     #[arg(long, value_name = "OUT.json")]
     trace: Option<PathBuf>,
-    /// Write the figure (SVG) here; default `out/<scenario>.svg`.
+    /// Write the figure (SVG) here; default `out/<FILE's stem>.svg`.
     #[arg(long, value_name = "OUT.svg")]
     figure: Option<PathBuf>,
-    /// Worker threads of the graph construction (default: all cores).
+    /// Worker threads of the graph construction (default: all cores; at most 4 per core, 256).
     #[arg(long)]
     threads: Option<usize>,
 }
@@ -29,10 +31,9 @@ pub struct Args {
 /// Loads, plans, simulates, prints the table, writes the figure and the trace.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.file)?;
-    let name = scenario.name.clone();
     let bar = progress_bar(policy_estimate(&scenario), "prepares graph");
     let options = GraphOptions {
-        threads: args.threads,
+        threads: capped_threads(args.threads),
         ..GraphOptions::default()
     };
     let mut prepared = prepare(scenario, &options, &|| bar.inc(1))
@@ -43,7 +44,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let figure = args
         .figure
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("out/{name}.svg")));
+        .unwrap_or_else(|| default_output(&args.file, ".svg"));
     crate::output::write_run_outputs(&prepared, &runs, &figure, args.trace.as_deref())?;
     Ok(())
 }

@@ -8,7 +8,7 @@ use hop_sim::Outcome;
 
 use hop_report::{RunFigure, Trajectory, run_figure};
 
-use crate::common::{load_scenario, policy_estimate, progress_bar};
+use crate::common::{default_output, load_scenario, policy_estimate, progress_bar, xml_text};
 use crate::output::{crash_point, write_file};
 
 /// Arguments of `study`.
@@ -23,7 +23,8 @@ pub struct Args {
     /// First seed.
     #[arg(long, default_value_t = 1)]
     first_seed: u64,
-    /// Write a figure of the first 20 seeds' trajectories here; default `out/<scenario>-study.svg`.
+    /// Write a figure of the first 20 seeds' trajectories here; default
+    /// `out/<FILE's stem>-study.svg`.
     #[arg(long, value_name = "OUT.svg")]
     figure: Option<PathBuf>,
 }
@@ -31,6 +32,7 @@ pub struct Args {
 /// Plans once, then runs the reactive and open-loop controllers for every seed.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.file)?;
+    check_study_steps(&scenario, args.seeds)?;
     let bar = progress_bar(policy_estimate(&scenario), "prepares graph");
     let prepared = prepare(scenario, &GraphOptions::default(), &|| bar.inc(1))?;
     bar.finish_and_clear();
@@ -82,11 +84,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         });
     }
     let figure = RunFigure {
-        title: format!(
+        title: xml_text(&format!(
             "{}: {} seeds, reactive (blue) and open loop (red)",
             s.name,
             shown.len()
-        ),
+        )),
         model: &prepared.model,
         actual: &s.actual,
         sensed: &s.sensed,
@@ -99,7 +101,23 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let path = args
         .figure
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("out/{}-study.svg", s.name)));
+        .unwrap_or_else(|| default_output(&args.file, "-study.svg"));
     write_file(&path, &run_figure(&figure)?, "figure")?;
+    Ok(())
+}
+
+/// A study runs the reactive and open-loop controllers once per seed: its steps (estimated as
+/// validation does, 2 runs per seed) must stay within the scenario's `limits.simulation_steps`.
+fn check_study_steps(s: &hop_scenario::Scenario, seeds: u64) -> anyhow::Result<()> {
+    let per_seed = 2.0 * s.sim.max_hops as f64 * s.work.steps_per_flight;
+    let steps = per_seed * seeds as f64;
+    let limit = s.limits.simulation_steps;
+    if !(steps <= limit as f64) {
+        anyhow::bail!(
+            "{seeds} seeds of up to {} integration steps each make about {} steps, more than limits.simulation_steps = {limit}: use fewer seeds, or raise limits.simulation_steps in the scenario knowingly",
+            hop_scenario::sig(per_seed),
+            hop_scenario::sig(steps)
+        );
+    }
     Ok(())
 }

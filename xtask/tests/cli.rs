@@ -157,3 +157,116 @@ fn run_on_a_bad_file_exits_cleanly_with_the_problem() {
     assert!(t.contains("policies.k = (2.0, 0.5)"), "{t}");
     assert!(!t.contains("panicked"), "{t}");
 }
+
+/// A small valid scenario (336 policies) named `name`, described `description` (RON string
+/// literals, quotes included).
+fn small_scenario(name: &str, description: &str, extra: &str) -> String {
+    format!(
+        r#"Scenario(
+    name: {name},
+    description: {description},
+    model: (mass: 1.0, gravity: 9.81, leg_length: 0.4),
+    terrain: [Ground(start: 0.0, end: 2.0, height: 0.0), Hole(start: 2.0, end: 2.5), Ground(start: 2.5, end: 4.0, height: 0.3)],
+    start: (y: 0.2, z: 1.2, yd: 0.0),
+    goal: (y: 3.5, z: 1.0, yd: 0.0),
+    {extra}
+)
+"#
+    )
+}
+
+fn xtask_in(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_default_figure_is_the_file_stem_inside_out_whatever_the_name() {
+    let dir = scratch("stem");
+    let work = dir.join("work");
+    std::fs::create_dir_all(&work).unwrap();
+    let file = work.join("my scenario.ron");
+    std::fs::write(
+        &file,
+        small_scenario(
+            r#""../escaped""#,
+            r#""<tspan>&amp; \"quoted\" 'single' </text> ]]>""#,
+            "",
+        ),
+    )
+    .unwrap();
+    let out = xtask_in(
+        &work,
+        &["run", file.to_str().unwrap(), "--threads", "100000"],
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    let figure = work.join("out/my_scenario.svg");
+    assert!(figure.exists(), "{}", text(&out));
+    assert!(!dir.join("escaped.svg").exists());
+    assert!(!work.join("escaped.svg").exists());
+    // --threads is capped, with a message.
+    assert!(
+        text(&out).contains("--threads 100000 is outside"),
+        "{}",
+        text(&out)
+    );
+    // The SVG is well-formed XML and the title reads back as written.
+    let svg = std::fs::read_to_string(&figure).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{e}"));
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.descendants().filter_map(|t| t.text()).collect())
+        .collect();
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.contains("../escaped: <tspan>&amp; \"quoted\" 'single' </text> ]]>")),
+        "{texts:?}"
+    );
+}
+
+#[test]
+fn check_refuses_a_nul_in_the_name_and_notes_a_rounded_theta() {
+    let dir = scratch("nul");
+    let bad = dir.join("nul.ron");
+    std::fs::write(&bad, small_scenario(r#""a\u{0}b""#, r#""""#, "")).unwrap();
+    let rounded = dir.join("theta.ron");
+    std::fs::write(
+        &rounded,
+        small_scenario(
+            r#""theta""#,
+            r#""""#,
+            "policies: (theta: (-1.5707963267949, 1.5707963267949)),",
+        ),
+    )
+    .unwrap();
+    let out = xtask(&["check", bad.to_str().unwrap(), rounded.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let t = text(&out);
+    assert!(t.contains("nul.ron:2:11: name = "), "{t}");
+    assert!(t.contains("must not contain control characters"), "{t}");
+    assert!(t.contains("ok  "), "{t}");
+    assert!(
+        t.contains("theta.ron:8:23: policies.theta = (-1.5707963267949, 1.5707963267949)"),
+        "{t}"
+    );
+    assert!(t.contains("taken as pi/2"), "{t}");
+}
+
+#[test]
+fn study_refuses_more_steps_than_the_limit() {
+    let dir = scratch("study-steps");
+    let file = dir.join("s.ron");
+    std::fs::write(&file, small_scenario(r#""s""#, r#""""#, "time_step: 1e-5,")).unwrap();
+    let out = xtask(&["study", file.to_str().unwrap(), "--seeds", "1000"]);
+    assert!(!out.status.success());
+    let t = text(&out);
+    assert!(
+        t.contains("more than limits.simulation_steps = 100000000"),
+        "{t}"
+    );
+}

@@ -107,7 +107,8 @@ pub(crate) fn theta_rounding(c: &mut Checker, p: &PoliciesDef) {
         if excess > 0.0 && excess <= THETA_SLACK {
             c.note(
                 "policies.theta",
-                range(p.theta),
+                // As written: rounded to a few digits it would read as pi/2 already.
+                format!("({lo:?}, {hi:?})"),
                 format!(
                     "{end} exceeds {}pi/2 by {} (within the rounding slack {}): taken as {}pi/2",
                     if end == "lo" { "-" } else { "" },

@@ -1,5 +1,7 @@
 //! End-to-end tests over the repository's scenarios.
 
+mod gate;
+
 use std::path::Path;
 
 use hop_graph::GraphOptions;
