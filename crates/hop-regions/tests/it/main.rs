@@ -1,5 +1,6 @@
 //! Integration tests of the policy regions.
 
+mod boundary;
 mod common;
 mod generation;
 mod geometry;
