@@ -64,6 +64,8 @@ pub fn count(x: Real) -> String {
 mod tests {
     use super::*;
 
+    // pi/2 written to 13 decimals, as people write it, is the point of one case.
+    #[allow(clippy::approx_constant)]
     #[test]
     fn few_digits() {
         assert_eq!(sig(-5e-324), "-5e-324");

@@ -156,7 +156,7 @@ pub(crate) fn work(
             sensed_field,
             "",
             format!(
-                "{} m of ground in sections of {} m x 6 kinds x {} energy levels make about {} policies, more than limits.policies = {}: use longer sections, or raise limits.policies knowingly (the prepares graph grows with its square)",
+                "{} m of ground in sections of {} m x 6 kinds x {} energy levels make about {} policies, more than limits.policies = {}: use longer sections, or raise limits.policies knowingly (the time and memory of the prepares graph grow with the policy count)",
                 num(ground),
                 num(p.section_length),
                 p.energy_levels.len(),

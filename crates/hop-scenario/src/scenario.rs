@@ -120,9 +120,8 @@ fn syntax_message(text: &str, e: &ron::error::SpannedError) -> String {
         .next()
         .is_some_and(|c| c.is_ascii_digit() || matches!(c, '-' | '+' | '.' | '(' | '['));
     if message.contains("identifier") && looks_like_value {
-        format!(
-            "expected a field name, found a value: a struct here has named fields, e.g. `(y: 0.2, z: 1.2, yd: 0.0)`, not a tuple `(0.2, 1.2, 0.0)`"
-        )
+        "expected a field name, found a value: a struct here has named fields, e.g. `(y: 0.2, z: 1.2, yd: 0.0)`, not a tuple `(0.2, 1.2, 0.0)`"
+            .to_owned()
     } else {
         message
     }

@@ -343,7 +343,7 @@ fn check_policy(terrain: &Terrain, model: &Model, p: &Policy) -> Tally {
         .filter(|(_, place)| *place == Place::Corner)
         .count()
         * 2;
-    let mut record = |tally: &mut Tally, x: Apex, goal: Option<Apex>| {
+    let record = |tally: &mut Tally, x: Apex, goal: Option<Apex>| {
         tally.simulated += 1;
         if let Err(why) = one_hop(terrain, model, p, x, goal) {
             let landing = why.starts_with("no touchdown") || why.starts_with("touchdown at");
