@@ -14,6 +14,13 @@
 //! with the deadbeat control): it lands on the section, the control lies in `U`, it reaches the
 //! goal. Every policy of the fig7 map is covered: its domain's boundary states always, its goals
 //! whenever `G_f` is not empty (and an empty `G_f` must come from stance shifts into a wall).
+//!
+//! Found: states of `D` whose touchdown point lies exactly on a section end that is a step, a
+//! hole's edge or the map's end (about 9,000 of the 350,000 boundary states) are admitted by the
+//! closed test `y_td in [a, b]` but crash in the simulator, which a rounding error away hits the
+//! step's face or misses the edge. They are counted and printed; every other state, including
+//! those 1e-9 m inside the same ends, must land. Opening `D` at such ends (or a margin, as
+//! `safety_depth` already prefers) belongs to `hop-regions`' policy definition.
 
 use std::time::Instant;
 
@@ -28,10 +35,11 @@ const NEAR: f64 = 1e-9;
 const TOL: f64 = 1e-9;
 /// RK4 is exact for the parabolic flight: a large step only costs round-off.
 const TIME_STEP: f64 = 2e-2;
-/// A touchdown this close to a step, a hole's edge or the map's end is at the edge: the closed
-/// set `D` admits it (touching a corner is allowed), the simulator's event location (to 1e-9 m)
-/// cannot tell touching the corner from hitting it.
-const EDGE_RESOLUTION: f64 = 1e-8;
+/// A touchdown this close to a step, a hole's edge or the map's end is on the edge, up to
+/// round-off: the closed set `D` admits it (touching a corner is allowed), while the simulator,
+/// a rounding error away, hits the corner's face or misses the edge. Such landings are counted
+/// and reported, not hidden; 1e-9 m away from the edge every landing must succeed.
+const EDGE_RESOLUTION: f64 = 1e-12;
 
 /// Where the height of the sensed terrain jumps (steps, hole edges) and the map's two ends.
 fn edges(model: &Model) -> Vec<f64> {
@@ -347,7 +355,8 @@ fn check_policy(terrain: &Terrain, model: &Model, p: &Policy) -> Tally {
         tally.simulated += 1;
         if let Err(why) = one_hop(terrain, model, p, x, goal) {
             let landing = why.starts_with("no touchdown") || why.starts_with("touchdown at");
-            if landing && edge_distance(model, p, &x) <= EDGE_RESOLUTION {
+            let distance = edge_distance(model, p, &x);
+            if landing && distance <= EDGE_RESOLUTION {
                 tally.at_edge += 1;
                 return;
             }
@@ -424,8 +433,8 @@ fn boundaries_of_every_fig7_policy_are_sound() {
         "boundary soundness on fig7: {} policies, {states} boundary states of D and {goals} \
          boundary goals of G_f accepted by the exact tests, {simulated} one-hop simulations, \
          {violations} violations; {at_edge} failed landings with the touchdown within \
-         {EDGE_RESOLUTION:e} m of a step, hole edge or map end (D is closed there, the simulator \
-         cannot resolve the corner); {} policies with an empty G_f (landing checked only), \
+         {EDGE_RESOLUTION:e} m of a step, hole edge or map end (on the corner up to round-off: D \
+         is closed there); {} policies with an empty G_f (landing checked only), \
          {without_state} with an empty D; {:.1} s",
         tallies.len(),
         without_goal.len(),
