@@ -270,3 +270,33 @@ fn study_refuses_more_steps_than_the_limit() {
         "{t}"
     );
 }
+
+/// `check` and `run` agree on every file of `scenarios/invalid/`: both refuse it, with the same
+/// messages, before any work.
+#[test]
+fn check_and_run_refuse_every_invalid_file_alike() {
+    let mut files: Vec<String> = std::fs::read_dir(root().join("scenarios/invalid"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .map(|p| p.strip_prefix(root()).unwrap().display().to_string())
+        .collect();
+    files.sort();
+    assert!(files.len() >= 12, "{files:?}");
+    for f in &files {
+        let check = xtask(&["check", f]);
+        let run = xtask(&["run", f, "--figure", "/dev/null"]);
+        assert!(!check.status.success() && !run.status.success(), "{f}");
+        let check_lines: Vec<String> = String::from_utf8_lossy(&check.stdout)
+            .lines()
+            .map(str::to_owned)
+            .collect();
+        let run_text = String::from_utf8_lossy(&run.stderr).into_owned();
+        let run_lines: Vec<String> = run_text
+            .trim_start_matches("error: ")
+            .lines()
+            .map(str::to_owned)
+            .collect();
+        assert_eq!(check_lines, run_lines, "{f}");
+    }
+}
