@@ -4,7 +4,7 @@ use hop_dynamics::{Apex, Real};
 use hop_regions::{Model, Policy};
 use petgraph::graph::DiGraph;
 
-use crate::search::{GoalNodes, SearchGrid, witness};
+use crate::search::{GoalGrid, PairWork, SearchGrid, witness, witness_reference};
 
 /// An edge `from -> to`: `from` can prepare `to`, `G_f(from) ∩ D(to) ≠ ∅`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,17 +30,45 @@ pub struct GraphOptions {
     pub threads: Option<usize>,
 }
 
-/// How much work the construction did.
+/// How much work the construction did, stage by stage.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct GraphStats {
     /// Ordered pairs of policies `n (n - 1)`, plus self pairs.
     pub pairs: usize,
     /// Pairs whose boxes overlap in `y` (within a flight's reach).
     pub in_reach: usize,
-    /// Pairs whose boxes overlap in all of `(y, z, yd)`: searched exactly.
+    /// Pairs whose boxes overlap in all of `(y, z, yd)`: handed to the witness search.
     pub searched: usize,
+    /// Searched pairs rejected by the closed-form bounds over all their nodes (speed, height,
+    /// energy, travel band, velocity-feasible nodes, depth), before any point was tried.
+    pub rejected_closed_form: usize,
+    /// Searched pairs that the branch and bound proved empty without trying a point exactly.
+    pub rejected_search: usize,
+    /// Pairs with at least one point scored exactly (`try_node`).
+    pub tested: usize,
+    /// Points scored exactly, over all pairs.
+    pub exact_tests: usize,
+    /// Rectangles of nodes (and refinement points) bounded in closed form, over all pairs.
+    pub bounded: usize,
     /// Edges found.
     pub edges: usize,
+}
+
+impl GraphStats {
+    /// The sum of two counts (of disjoint sets of pairs).
+    pub fn add(&self, other: &GraphStats) -> GraphStats {
+        GraphStats {
+            pairs: self.pairs + other.pairs,
+            in_reach: self.in_reach + other.in_reach,
+            searched: self.searched + other.searched,
+            rejected_closed_form: self.rejected_closed_form + other.rejected_closed_form,
+            rejected_search: self.rejected_search + other.rejected_search,
+            tested: self.tested + other.tested,
+            exact_tests: self.exact_tests + other.exact_tests,
+            bounded: self.bounded + other.bounded,
+            edges: self.edges + other.edges,
+        }
+    }
 }
 
 /// The prepares graph over a policy table.
@@ -114,30 +142,56 @@ impl PreparesGraph {
     }
 }
 
-/// The edges leaving `from`, searched over the candidate targets, and the counts.
-fn edges_from(
+/// Which construction: the fast branch and bound or the exhaustive reference.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Method {
+    Fast,
+    Reference,
+}
+
+/// The domain boxes of `targets` sorted by their lower `y` end: `(y_lo, y_hi, id)`.
+pub(crate) fn targets_by_y(policies: &[Policy], targets: &[usize]) -> Vec<(Real, Real, usize)> {
+    let mut by_y: Vec<(Real, Real, usize)> = targets
+        .iter()
+        .filter_map(|&id| {
+            let p = policies.get(id)?;
+            p.domain_box().map(|b| (b.y.lo, b.y.hi, id))
+        })
+        .collect();
+    by_y.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
+    by_y.dedup_by_key(|t| t.2);
+    by_y
+}
+
+/// The edges leaving `from` towards the candidate targets `by_y`, sorted by target, and the counts.
+pub(crate) fn edges_from(
     model: &Model,
     policies: &[Policy],
     by_y: &[(Real, Real, usize)],
     from: &Policy,
-    grid: &SearchGrid,
-) -> (Vec<Edge>, usize, usize) {
-    let Some(goal_box) = from.goal_box() else {
-        return (Vec::new(), 0, 0);
-    };
-    let (mut in_reach, mut searched) = (0, 0);
+    options: &GraphOptions,
+    method: Method,
+) -> (Vec<Edge>, GraphStats) {
+    let mut stats = GraphStats::default();
     let mut out = Vec::new();
-    let nodes = GoalNodes::new(model, from, grid.nodes);
-    if nodes.is_empty() {
-        return (out, 0, 0);
-    }
+    let Some(goal_box) = from.goal_box() else {
+        return (out, stats);
+    };
+    let n = options.grid.nodes;
+    let grid = match method {
+        Method::Fast => GoalGrid::new(model, from, n),
+        Method::Reference => GoalGrid::exhaustive(model, from, n),
+    };
+    let Some(grid) = grid else {
+        return (out, stats);
+    };
     // Domain boxes sorted by their lower y end: those starting after the goal box's end are out.
     let end = by_y.partition_point(|&(lo, _, _)| lo <= goal_box.y.hi);
     for &(_, hi, to) in &by_y[..end] {
         if hi < goal_box.y.lo {
             continue;
         }
-        in_reach += 1;
+        stats.in_reach += 1;
         let target = &policies[to];
         let Some(domain_box) = target.domain_box() else {
             continue;
@@ -145,8 +199,28 @@ fn edges_from(
         if goal_box.intersect(&domain_box).is_none() {
             continue;
         }
-        searched += 1;
-        if let Some(w) = witness(model, from, target, &nodes, grid) {
+        stats.searched += 1;
+        let found = match method {
+            Method::Fast => {
+                let mut work = PairWork::default();
+                let w = witness(model, from, target, &grid, &options.grid, &mut work);
+                stats.exact_tests += work.exact_tests;
+                stats.bounded += work.bounded;
+                if work.rejected_closed_form {
+                    stats.rejected_closed_form += 1;
+                } else if work.exact_tests == 0 {
+                    stats.rejected_search += 1;
+                } else {
+                    stats.tested += 1;
+                }
+                w
+            }
+            Method::Reference => {
+                stats.tested += 1;
+                witness_reference(model, from, target, &grid, &options.grid)
+            }
+        };
+        if let Some(w) = found {
             out.push(Edge {
                 from: from.id(),
                 to,
@@ -156,53 +230,95 @@ fn edges_from(
             });
         }
     }
-    (out, in_reach, searched)
+    out.sort_by_key(|e| e.to);
+    stats.edges = out.len();
+    (out, stats)
+}
+
+/// The edges from every policy of `sources` to those of `targets`, in parallel over the sources,
+/// with the counts; `progress` is called once per source done.
+pub(crate) fn edges_over(
+    model: &Model,
+    policies: &[Policy],
+    sources: &[usize],
+    targets: &[usize],
+    options: &GraphOptions,
+    method: Method,
+    progress: &(dyn Fn() + Sync),
+) -> (Vec<Edge>, GraphStats) {
+    let by_y = targets_by_y(policies, targets);
+    let mut sources: Vec<usize> = sources
+        .iter()
+        .copied()
+        .filter(|&i| i < policies.len())
+        .collect();
+    sources.sort_unstable();
+    sources.dedup();
+    let per_source = |&i: &usize| {
+        let r = edges_from(model, policies, &by_y, &policies[i], options, method);
+        progress();
+        r
+    };
+    let results: Vec<(Vec<Edge>, GraphStats)> = run(options.threads, || {
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            sources.par_iter().map(per_source).collect()
+        }
+        #[cfg(not(feature = "parallel"))]
+        {
+            sources.iter().map(per_source).collect()
+        }
+    });
+    let mut stats = GraphStats {
+        pairs: sources.len() * by_y.len(),
+        ..GraphStats::default()
+    };
+    let mut edges = Vec::new();
+    for (e, s) in results {
+        stats = stats.add(&s);
+        edges.extend(e);
+    }
+    (edges, stats)
 }
 
 /// Builds the prepares graph over `policies` (ids must equal their indices).
 ///
 /// The result does not depend on the number of threads: each policy's edges are searched
-/// deterministically and collected in id order. `progress` is called once per policy done.
+/// deterministically and collected in id order; an edge depends only on the model, its two
+/// policies and the options. `progress` is called once per policy done.
 pub fn build(
     model: &Model,
     policies: &[Policy],
     options: &GraphOptions,
     progress: &(dyn Fn() + Sync),
 ) -> PreparesGraph {
+    build_with(model, policies, options, Method::Fast, progress)
+}
+
+/// The same graph by the exhaustive reference search (every node of the grid scored exactly):
+/// equal to [`build`] edge for edge, many times slower. For tests and benchmarks.
+pub fn build_reference(
+    model: &Model,
+    policies: &[Policy],
+    options: &GraphOptions,
+    progress: &(dyn Fn() + Sync),
+) -> PreparesGraph {
+    build_with(model, policies, options, Method::Reference, progress)
+}
+
+fn build_with(
+    model: &Model,
+    policies: &[Policy],
+    options: &GraphOptions,
+    method: Method,
+    progress: &(dyn Fn() + Sync),
+) -> PreparesGraph {
     debug_assert!(policies.iter().enumerate().all(|(i, p)| p.id() == i));
-    let mut by_y: Vec<(Real, Real, usize)> = policies
-        .iter()
-        .filter_map(|p| p.domain_box().map(|b| (b.y.lo, b.y.hi, p.id())))
-        .collect();
-    by_y.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
-    let grid = options.grid;
-    let per_policy = |from: &Policy| {
-        let r = edges_from(model, policies, &by_y, from, &grid);
-        progress();
-        r
-    };
-    let results: Vec<(Vec<Edge>, usize, usize)> = run(options.threads, || {
-        #[cfg(feature = "parallel")]
-        {
-            use rayon::prelude::*;
-            policies.par_iter().map(per_policy).collect()
-        }
-        #[cfg(not(feature = "parallel"))]
-        {
-            policies.iter().map(per_policy).collect()
-        }
-    });
-    let mut stats = GraphStats {
-        pairs: policies.len() * policies.len(),
-        ..GraphStats::default()
-    };
-    let mut edges = Vec::new();
-    for (e, in_reach, searched) in results {
-        stats.in_reach += in_reach;
-        stats.searched += searched;
-        edges.extend(e);
-    }
-    tracing::debug!(?stats, edges = edges.len(), "prepares graph built");
+    let all: Vec<usize> = (0..policies.len()).collect();
+    let (edges, mut stats) = edges_over(model, policies, &all, &all, options, method, progress);
+    stats.pairs = policies.len() * policies.len();
+    tracing::debug!(?stats, "prepares graph built");
     PreparesGraph::from_edges(policies.len(), edges, stats)
 }
 

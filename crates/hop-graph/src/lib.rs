@@ -16,5 +16,7 @@
 
 mod graph;
 pub mod search;
+mod subset;
 
-pub use graph::{Edge, GraphOptions, GraphStats, PreparesGraph, build};
+pub use graph::{Edge, GraphOptions, GraphStats, PreparesGraph, build, build_reference};
+pub use subset::{edges_between, edges_between_with_stats, reference_edges_between};

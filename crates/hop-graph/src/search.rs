@@ -7,15 +7,42 @@
 //! y_lo = y* - yd* s / g           in the liftoff range of i   [b_i + dy_lo, a_i + dy_hi]
 //! y_td = y* + yd* t_d             on j's section              [a_j, b_j]
 //! ```
-//! Each policy `i` first lists the nodes of a grid over its goal box in `(yd*, z*)` whose liftoff
-//! velocity is feasible from all of `D(i)` ([`GoalNodes`], the part of `G_f` that does not depend
-//! on `y*`). For a pair, the search takes each node inside `j`'s speed and height ranges, the `y*`
-//! that centres the touchdown on `j` (clamped into both intervals), keeps the candidates passing
-//! both exact tests and returns the safest (`Policy::safety_depth`), refined on a finer grid around it.
-//! Every returned point is exact by construction; a pair whose intersection falls between the
-//! nodes can be missed (an edge lost costs coverage, never soundness).
+//! so the two meet exactly when the horizontal travel from liftoff to touchdown falls in a band,
+//! ```text
+//! yd* T(z*) in [a_j - (a_i + dy_hi), b_j - (b_i + dy_lo)],    T(z*) = s / g + t_d.
+//! ```
+//! The candidate of a node `(yd*, z*)` is the `y*` that centres the touchdown on `j` (clamped into
+//! both intervals); [`try_node`] scores it: both exact membership tests, then its safety depth.
+//!
+//! **The nodes.** Each policy `i` has an `n x n` grid of `(yd*, z*)` nodes (cell centres) over its
+//! goal box, [`GoalGrid`]; a node whose liftoff velocity is infeasible from some state of `D(i)`
+//! is marked (the part of `G_f` that depends on `(yd*, z*)` only). The velocity marks are
+//! certified cell by cell: `Policy::goal_velocity_margin` is 1-Lipschitz in the liftoff velocity,
+//! so one evaluation at a cell's centre decides the whole cell unless the margin is within the
+//! cell's half diagonal; only those cells are subdivided, down to single nodes tested exactly.
+//!
+//! **The reference** ([`witness_reference`]) tries every node of `i`'s grid inside `j`'s domain
+//! box exactly, keeps the deepest (first in `(yd*, z*)` index order among equals), then refines on
+//! an `m x m` grid over the cell around it.
+//!
+//! **The fast search** ([`witness`]) returns the same witness, bit for bit, while trying few nodes:
+//! a best-first branch and bound over rectangles of nodes. For a rectangle it bounds, in closed
+//! form (interval arithmetic over the nodes' `yd*` and `z*`), the conditions of `D(j)` that do not
+//! involve `y*` (speed, minimum height, energy), the travel band above, and the safety depth
+//! ([`depth_bound`]), and counts the velocity-feasible nodes (prefix sums). A rectangle that fails
+//! one of them holds no node that passes [`try_node`]; the others are split, most promising first,
+//! until the best node found is at least as deep as every bound left. The refinement is pruned the
+//! same way. Every returned point passes both exact tests by construction.
+//!
+//! **What can be missed.** Exactly what the reference misses: an intersection whose `(yd*, z*)`
+//! projection (where the centred candidate is free of the terrain) contains no node. A projection
+//! that holds an axis-aligned rectangle of `2 w_yd / n` by `2 w_z / n` (twice the cell of `i`'s
+//! grid, `w` the goal box's widths) holds a node, so such an intersection is never missed.
 
-use hop_dynamics::{Apex, Interval, Real};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use hop_dynamics::{Apex, Interval, Real, Vector2};
 use hop_regions::{Model, Policy};
 
 /// A point of `G_f(i) ∩ D(j)` and its depth inside `D(j)`.
@@ -34,100 +61,227 @@ pub struct SearchGrid {
     pub nodes: usize,
     /// Nodes per axis of the refinement in the cell around the best node.
     pub refine: usize,
-    /// Nodes per axis of the scan of a pair's shared box, when no node of the goal grid hits.
-    pub pair: usize,
 }
 
 impl Default for SearchGrid {
     fn default() -> Self {
         Self {
-            nodes: 24,
+            nodes: 64,
             refine: 5,
-            pair: 12,
         }
     }
 }
 
-/// The `(yd*, z*)` grid nodes of a policy's goal box whose liftoff velocity is feasible.
-#[derive(Debug, Clone, PartialEq)]
-pub struct GoalNodes {
-    nodes: Vec<(Real, Real)>,
-    /// Grid spacing in `yd*` and `z*`.
-    cell: (Real, Real),
+/// The work of one pair's search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PairWork {
+    /// The closed-form bounds over all the pair's nodes rejected it before any node was tried.
+    pub rejected_closed_form: bool,
+    /// Candidate points scored exactly ([`try_node`] calls).
+    pub exact_tests: usize,
+    /// Rectangles of nodes (or refinement points) bounded in closed form.
+    pub bounded: usize,
 }
 
-impl GoalNodes {
-    /// Lists the feasible nodes of an `n x n` grid (cell centres) over the part of `policy`'s goal
-    /// box where a first `n x n` scan found feasible velocities, grown by one scan cell.
-    pub fn new(model: &Model, policy: &Policy, n: usize) -> Self {
-        let n = n.max(2);
-        let empty = Self {
-            nodes: Vec::new(),
-            cell: (0.0, 0.0),
-        };
-        let Some(b) = policy.goal_box() else {
-            return empty;
-        };
-        let scan = Self::scan(model, policy, b.yd, b.z, n);
-        let Some((yd, z)) = scan.extent() else {
-            return empty;
-        };
-        let grow = |i: Interval, d: Real, whole: Interval| {
-            Interval::new(i.lo - d, i.hi + d)
-                .intersect(&whole)
-                .unwrap_or(i)
-        };
-        Self::scan(
-            model,
-            policy,
-            grow(yd, scan.cell.0, b.yd),
-            grow(z, scan.cell.1, b.z),
-            n,
-        )
+/// Slack of the closed-form bounds against round-off (they are compared with exact tests of
+/// single points computed in another order).
+const SLACK: Real = 1e-9;
+
+/// How much shallower than the deepest node of the grid the fast search's witness may be (before
+/// the refinement): the depth has plateaus (where the landing term binds, every centred candidate
+/// is as deep, up to round-off), on which the branch and bound stops at the first node found.
+pub const DEPTH_TOLERANCE: Real = 1e-6;
+
+/// A rectangle of grid nodes `[a0, a1) x [c0, c1)` (`a` indexes `yd*`, `c` indexes `z*`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Rect {
+    a0: usize,
+    a1: usize,
+    c0: usize,
+    c1: usize,
+}
+
+impl Rect {
+    fn is_node(&self) -> bool {
+        self.a1 - self.a0 == 1 && self.c1 - self.c0 == 1
     }
 
-    fn scan(
-        model: &Model,
-        policy: &Policy,
-        yd_range: Interval,
-        z_range: Interval,
-        n: usize,
-    ) -> Self {
-        let mut nodes = Vec::new();
-        for a in 0..n {
-            let yd = yd_range.lerp((a as Real + 0.5) / n as Real);
-            for c in 0..n {
-                let z = z_range.lerp((c as Real + 0.5) / n as Real);
-                if policy.goal_velocity_contains(model, yd, z) {
-                    nodes.push((yd, z));
+    /// The two halves along the longer side.
+    fn split(&self) -> [Rect; 2] {
+        if self.a1 - self.a0 >= self.c1 - self.c0 {
+            let m = (self.a0 + self.a1) / 2;
+            [Rect { a1: m, ..*self }, Rect { a0: m, ..*self }]
+        } else {
+            let m = (self.c0 + self.c1) / 2;
+            [Rect { c1: m, ..*self }, Rect { c0: m, ..*self }]
+        }
+    }
+}
+
+/// The `(yd*, z*)` grid over a policy's goal box and which of its nodes have a feasible liftoff
+/// velocity (`Policy::goal_velocity_contains`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GoalGrid {
+    yd: Interval,
+    z: Interval,
+    n: usize,
+    /// Prefix sums of the feasibility marks, `(n + 1) x (n + 1)`, row `a`, column `c`.
+    prefix: Vec<u32>,
+}
+
+impl GoalGrid {
+    /// The grid of `policy` with `n` nodes per axis, its marks certified by cells (see the module
+    /// docs); `None` without a goal box.
+    pub fn new(model: &Model, policy: &Policy, n: usize) -> Option<Self> {
+        Self::with_marks(model, policy, n, true)
+    }
+
+    /// The same grid, every node tested exactly (the reference; equal to [`GoalGrid::new`]).
+    pub fn exhaustive(model: &Model, policy: &Policy, n: usize) -> Option<Self> {
+        Self::with_marks(model, policy, n, false)
+    }
+
+    fn with_marks(model: &Model, policy: &Policy, n: usize, certify: bool) -> Option<Self> {
+        let n = n.max(2);
+        let b = policy.goal_box()?;
+        let mut grid = Self {
+            yd: b.yd,
+            z: b.z,
+            n,
+            prefix: Vec::new(),
+        };
+        let mut marks = vec![false; n * n];
+        let all = Rect {
+            a0: 0,
+            a1: n,
+            c0: 0,
+            c1: n,
+        };
+        if certify {
+            grid.certify(model, policy, all, &mut marks);
+        } else {
+            for a in 0..n {
+                for c in 0..n {
+                    marks[a * n + c] = grid.exact_mark(model, policy, a, c);
                 }
             }
         }
-        Self {
-            nodes,
-            cell: (yd_range.width() / n as Real, z_range.width() / n as Real),
+        let mut prefix = vec![0u32; (n + 1) * (n + 1)];
+        for a in 0..n {
+            for c in 0..n {
+                prefix[(a + 1) * (n + 1) + c + 1] = u32::from(marks[a * n + c])
+                    + prefix[a * (n + 1) + c + 1]
+                    + prefix[(a + 1) * (n + 1) + c]
+                    - prefix[a * (n + 1) + c];
+            }
+        }
+        grid.prefix = prefix;
+        Some(grid)
+    }
+
+    fn exact_mark(&self, model: &Model, policy: &Policy, a: usize, c: usize) -> bool {
+        let (yd, z) = self.node(a, c);
+        policy.goal_velocity_contains(model, yd, z)
+    }
+
+    /// Marks the nodes of `rect`: whole cells decided by the Lipschitz margin, single nodes exactly.
+    fn certify(&self, model: &Model, policy: &Policy, rect: Rect, marks: &mut [bool]) {
+        if rect.is_node() {
+            marks[rect.a0 * self.n + rect.c0] = self.exact_mark(model, policy, rect.a0, rect.c0);
+            return;
+        }
+        let (yd, z) = self.hull(rect);
+        let g = model.gravity();
+        let drop_lo = z.lo - policy.surface_height();
+        let out = policy.speed_out();
+        let decided = if yd.hi < out.lo || yd.lo > out.hi {
+            Some(false)
+        } else if drop_lo > 0.0 {
+            let s = Interval::new(
+                (2.0 * g * drop_lo).sqrt(),
+                (2.0 * g * (z.hi - policy.surface_height())).sqrt(),
+            );
+            let radius = 0.5 * yd.width().hypot(s.width());
+            let slack = radius * (1.0 + SLACK) + SLACK;
+            match policy.goal_velocity_margin(Vector2::new(yd.mid(), s.mid())) {
+                None => Some(false),
+                Some(m) if m < -slack => Some(false),
+                Some(m) if m > slack && out.lo <= yd.lo && yd.hi <= out.hi => Some(true),
+                Some(_) => None,
+            }
+        } else {
+            None
+        };
+        match decided {
+            Some(mark) => {
+                for a in rect.a0..rect.a1 {
+                    marks[a * self.n + rect.c0..a * self.n + rect.c1].fill(mark);
+                }
+            }
+            None => {
+                for half in rect.split() {
+                    self.certify(model, policy, half, marks);
+                }
+            }
         }
     }
 
-    fn extent(&self) -> Option<(Interval, Interval)> {
-        let first = self.nodes.first()?;
-        let init = (
-            Interval::new(first.0, first.0),
-            Interval::new(first.1, first.1),
-        );
-        Some(self.nodes.iter().fold(init, |(a, b), &(yd, z)| {
-            (a.hull(&Interval::new(yd, yd)), b.hull(&Interval::new(z, z)))
-        }))
+    /// Node `(a, c)`: the centre of cell `a` in `yd*` and cell `c` in `z*`.
+    #[inline]
+    fn node(&self, a: usize, c: usize) -> (Real, Real) {
+        let n = self.n as Real;
+        (
+            self.yd.lerp((a as Real + 0.5) / n),
+            self.z.lerp((c as Real + 0.5) / n),
+        )
     }
 
-    /// Number of feasible nodes.
-    pub fn len(&self) -> usize {
-        self.nodes.len()
+    /// The hull of the nodes of `rect` in `yd*` and `z*`.
+    fn hull(&self, rect: Rect) -> (Interval, Interval) {
+        let (yd_lo, z_lo) = self.node(rect.a0, rect.c0);
+        let (yd_hi, z_hi) = self.node(rect.a1 - 1, rect.c1 - 1);
+        (Interval::new(yd_lo, yd_hi), Interval::new(z_lo, z_hi))
     }
 
-    /// `true` when no node is feasible.
-    pub fn is_empty(&self) -> bool {
-        self.nodes.is_empty()
+    /// Grid spacing in `yd*` and `z*`.
+    fn cell(&self) -> (Real, Real) {
+        (
+            self.yd.width() / self.n as Real,
+            self.z.width() / self.n as Real,
+        )
+    }
+
+    /// Number of velocity-feasible nodes in `rect`.
+    fn count(&self, r: Rect) -> u32 {
+        let w = self.n + 1;
+        self.prefix[r.a1 * w + r.c1] + self.prefix[r.a0 * w + r.c0]
+            - self.prefix[r.a0 * w + r.c1]
+            - self.prefix[r.a1 * w + r.c0]
+    }
+
+    /// Number of velocity-feasible nodes.
+    pub fn feasible_count(&self) -> usize {
+        self.prefix.last().map_or(0, |&c| c as usize)
+    }
+
+    /// Nodes per axis.
+    pub fn nodes_per_axis(&self) -> usize {
+        self.n
+    }
+
+    /// The node indices whose coordinate on an axis over `range` may lie in `want` (one node of
+    /// slack on each side).
+    fn index_range(&self, range: Interval, want: Interval) -> Option<(usize, usize)> {
+        let n = self.n as Real;
+        let w = range.width();
+        if !(w > 0.0) {
+            return want.contains(range.lo).then_some((0, self.n));
+        }
+        let lo = ((want.lo - range.lo) / w * n - 0.5).floor() - 1.0;
+        let hi = ((want.hi - range.lo) / w * n - 0.5).ceil() + 2.0;
+        let lo = lo.clamp(0.0, n) as usize;
+        let hi = hi.clamp(0.0, n) as usize;
+        (lo < hi).then_some((lo, hi))
     }
 }
 
@@ -151,8 +305,12 @@ fn candidate(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Op
     Some(Apex::new(centred, z, yd))
 }
 
-/// The candidate at `(yd*, z*)` if it lies in both sets, with its depth in `D(to)`.
-fn try_node(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Option<Witness> {
+/// The score of one candidate point: the candidate at `(yd*, z*)` if it lies in both sets, with
+/// its depth in `D(to)`. Every search path scores candidates here and nowhere else.
+///
+/// If the score changes, [`depth_bound`] must stay an upper bound of it (the fast search prunes
+/// with that bound; the test against the reference catches a bound that is not one).
+pub fn try_node(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Option<Witness> {
     let x = candidate(model, from, to, yd, z)?;
     // A witness on the boundary of D(to) (depth 0, e.g. the slice yd* = 0 where a forward goal
     // set meets a backward domain) has no volume around it: no safe hand-over, no edge.
@@ -164,58 +322,301 @@ fn try_node(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Opt
         .filter(|w| w.depth > 0.0)
 }
 
-/// Searches `G_f(from) ∩ D(to)` for its deepest point in `D(to)`; `None` when none was found.
-/// `nodes` are `from`'s [`GoalNodes`].
+/// The closed-form part of a pair's search: the constants of the bounds.
+#[derive(Debug, Clone, Copy)]
+struct Bounds {
+    g: Real,
+    from_surface: Real,
+    to_surface: Real,
+    /// `yd*` allowed by both sets.
+    speed: Interval,
+    /// `j`'s speed range `R_V` (a term of the depth).
+    speed_in: Interval,
+    min_height: Real,
+    energy: Interval,
+    heights: Interval,
+    /// The allowed travel `yd* T(z*)`.
+    band: Interval,
+    /// `i`'s liftoff range.
+    liftoff: Interval,
+    /// `j`'s section and the flat ground around it.
+    span: Interval,
+    ground: Interval,
+}
+
+impl Bounds {
+    fn new(model: &Model, from: &Policy, to: &Policy) -> Option<Self> {
+        let liftoff = from.liftoff_range()?;
+        let section = to.section();
+        let span = section.span();
+        let energy = to.energy();
+        Some(Self {
+            g: model.gravity(),
+            from_surface: from.surface_height(),
+            to_surface: to.surface_height(),
+            speed: to.speed_in().intersect(&from.speed_out())?,
+            speed_in: to.speed_in(),
+            min_height: to.min_height(),
+            energy,
+            heights: Interval::new(to.min_height(), energy.hi.max(to.min_height())),
+            band: Interval::new(span.lo - liftoff.hi, span.hi - liftoff.lo),
+            liftoff,
+            span,
+            ground: section.ground,
+        })
+    }
+
+    /// The travel time `T(z*) = s / g + t_d` (increasing in `z*`).
+    #[inline]
+    fn travel_time(&self, z: Real) -> Real {
+        let g = self.g;
+        (2.0 * g * (z - self.from_surface).max(0.0)).sqrt() / g
+            + (2.0 * (z - self.to_surface).max(0.0) / g).sqrt()
+    }
+
+    /// An upper bound of [`try_node`]'s depth over the points with `yd*` in `yd` and `z*` in `z`,
+    /// or `None` when no such point passes it.
+    fn depth_bound(&self, yd: Interval, z: Interval) -> Option<Real> {
+        let near = |i: Interval| Interval::new(i.lo - SLACK, i.hi + SLACK);
+        let yd_in = yd.intersect(&near(self.speed))?;
+        if !(z.hi - self.from_surface > 0.0) {
+            return None;
+        }
+        let h = Interval::new(z.lo - self.to_surface, z.hi - self.to_surface);
+        if h.hi < self.min_height - SLACK {
+            return None;
+        }
+        let (sq_lo, sq_hi) = if yd.lo <= 0.0 && yd.hi >= 0.0 {
+            (0.0, yd.lo.powi(2).max(yd.hi.powi(2)))
+        } else {
+            let (a, b) = (yd.lo.powi(2), yd.hi.powi(2));
+            (a.min(b), a.max(b))
+        };
+        let two_g = 2.0 * self.g;
+        let equivalent = Interval::new(h.lo + sq_lo / two_g, h.hi + sq_hi / two_g);
+        equivalent.intersect(&near(self.energy))?;
+        let (t0, t1) = (self.travel_time(z.lo), self.travel_time(z.hi));
+        let products = [yd.lo * t0, yd.lo * t1, yd.hi * t0, yd.hi * t1];
+        let (p_lo, p_hi) = products
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &p| {
+                (lo.min(p), hi.max(p))
+            });
+        Interval::new(p_lo, p_hi).intersect(&near(self.band))?;
+        let touchdown = Interval::new(self.touchdown(p_lo), self.touchdown(p_hi));
+        depth_bound(self, yd_in, h, equivalent, touchdown).filter(|&d| d > 0.0)
+    }
+
+    /// The candidate's touchdown point for the travel `p = yd* T(z*)` (clamped into the band):
+    /// the section's middle clamped into `[max(lift_lo + p, a), min(lift_hi + p, b)]`,
+    /// nondecreasing in `p`.
+    #[inline]
+    fn touchdown(&self, p: Real) -> Real {
+        let p = p.clamp(self.band.lo, self.band.hi);
+        let lo = (self.liftoff.lo + p).max(self.span.lo);
+        let hi = (self.liftoff.hi + p).min(self.span.hi);
+        self.span.mid().clamp(lo.min(hi), lo.max(hi))
+    }
+}
+
+/// An upper bound of [`try_node`]'s depth, `Policy::safety_depth`, over the candidates whose
+/// speed, flight height and equivalent height above `j`'s surface and touchdown point lie in the
+/// given ranges: each term of the depth (a tent over its interval: speed in `R_V`, equivalent
+/// height in `R_E`, flight height, touchdown on the section, touchdown on the flat ground) at its
+/// best point of the range, the smallest of them, plus a round-off slack.
+fn depth_bound(
+    b: &Bounds,
+    speed: Interval,
+    height: Interval,
+    equivalent: Interval,
+    touchdown: Interval,
+) -> Option<Real> {
+    let tent =
+        |of: Interval, range: Interval| of.normalised_depth(of.mid().clamp(range.lo, range.hi));
+    let landing = {
+        let t = b.ground.mid().clamp(touchdown.lo, touchdown.hi);
+        (t - b.ground.lo).min(b.ground.hi - t) / (4.0 * b.span.width())
+    };
+    let mut bound = landing
+        .min(0.5)
+        .min(tent(b.span, touchdown))
+        .min(tent(b.energy, equivalent))
+        .min(tent(b.heights, height).min(0.5));
+    if b.speed_in.width() > 0.0 {
+        bound = bound.min(tent(b.speed_in, speed));
+    }
+    Some(bound + SLACK)
+}
+
+/// A rectangle waiting in the branch and bound, ordered by its bound.
+#[derive(Debug, Clone, Copy)]
+struct Pending {
+    bound: Real,
+    rect: Rect,
+}
+
+impl PartialEq for Pending {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Pending {}
+impl PartialOrd for Pending {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Pending {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.bound.total_cmp(&other.bound).then_with(|| {
+            // Among equal bounds, the lower indices first.
+            (other.rect.a0, other.rect.c0).cmp(&(self.rect.a0, self.rect.c0))
+        })
+    }
+}
+
+/// `(w, index)` beats `best`: deeper, or as deep and earlier in index order.
+fn beats(w: &Witness, index: usize, best: &Option<(Witness, usize)>) -> bool {
+    best.is_none_or(|(b, i)| w.depth > b.depth || (w.depth == b.depth && index < i))
+}
+
+/// Searches `G_f(from) ∩ D(to)` for its deepest point in `D(to)` on `from`'s grid, then refines;
+/// `None` when none was found. Returns what the reference returns ([`witness_reference`]).
 pub fn witness(
     model: &Model,
     from: &Policy,
     to: &Policy,
-    nodes: &GoalNodes,
-    grid: &SearchGrid,
+    grid: &GoalGrid,
+    options: &SearchGrid,
+    work: &mut PairWork,
 ) -> Option<Witness> {
-    let domain_box = to.domain_box()?;
-    let speed = to.speed_in();
-    let mut best: Option<Witness> = None;
-    for &(yd, z) in &nodes.nodes {
-        if !(speed.contains(yd) && domain_box.z.contains(z)) {
+    let Some(domain_box) = to.domain_box() else {
+        work.rejected_closed_form = true;
+        return None;
+    };
+    let top = (|| {
+        let bounds = Bounds::new(model, from, to)?;
+        let (a0, a1) = grid.index_range(grid.yd, domain_box.yd.intersect(&bounds.speed)?)?;
+        let (c0, c1) = grid.index_range(grid.z, domain_box.z)?;
+        let rect = Rect { a0, a1, c0, c1 };
+        work.bounded += 1;
+        let bound = rect_bound(grid, &bounds, rect)?;
+        Some((bounds, Pending { bound, rect }))
+    })();
+    let Some((bounds, top)) = top else {
+        work.rejected_closed_form = true;
+        return None;
+    };
+    let mut heap = BinaryHeap::from([top]);
+    let mut best: Option<(Witness, usize)> = None;
+    while let Some(Pending { bound, rect }) = heap.pop() {
+        if best.is_some_and(|(b, _)| bound <= b.depth + DEPTH_TOLERANCE) {
+            break;
+        }
+        if rect.is_node() {
+            let (yd, z) = grid.node(rect.a0, rect.c0);
+            // The reference's nodes: those inside the domain box.
+            if !(domain_box.yd.contains(yd) && domain_box.z.contains(z)) {
+                continue;
+            }
+            work.exact_tests += 1;
+            if let Some(w) = try_node(model, from, to, yd, z) {
+                let index = rect.a0 * grid.n + rect.c0;
+                if beats(&w, index, &best) {
+                    best = Some((w, index));
+                }
+            }
             continue;
         }
-        if let Some(w) = try_node(model, from, to, yd, z) {
-            if best.is_none_or(|b| w.depth > b.depth) {
-                best = Some(w);
+        for half in rect.split() {
+            work.bounded += 1;
+            if let Some(bound) = rect_bound(grid, &bounds, half) {
+                heap.push(Pending { bound, rect: half });
             }
         }
     }
-    let found = best.or_else(|| {
-        // No node of i fell in the intersection: scan the shared box itself.
-        let area = from.goal_box()?.intersect(&domain_box)?;
-        let m = grid.pair;
-        let mut best: Option<Witness> = None;
-        for a in 0..m {
-            let yd = area.yd.lerp((a as Real + 0.5) / m as Real);
-            for c in 0..m {
-                let z = area.z.lerp((c as Real + 0.5) / m as Real);
-                if let Some(w) = try_node(model, from, to, yd, z) {
-                    if best.is_none_or(|b| w.depth > b.depth) {
-                        best = Some(w);
-                    }
+    let (found, _) = best?;
+    // The refinement: the same candidates as the reference, the hopeless ones skipped.
+    let mut candidates: Vec<(Real, usize, Real, Real)> = refinement(grid, &found, options)
+        .enumerate()
+        .filter_map(|(index, (yd, z))| {
+            work.bounded += 1;
+            let bound = bounds.depth_bound(Interval::new(yd, yd), Interval::new(z, z))?;
+            (bound > found.depth + DEPTH_TOLERANCE).then_some((bound, index, yd, z))
+        })
+        .collect();
+    candidates.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+    let mut top: Option<(Witness, usize)> = None;
+    for (bound, index, yd, z) in candidates {
+        if top.is_some_and(|(t, _)| bound <= t.depth + DEPTH_TOLERANCE) {
+            break;
+        }
+        work.exact_tests += 1;
+        if let Some(w) = try_node(model, from, to, yd, z) {
+            if w.depth > found.depth && beats(&w, index, &top) {
+                top = Some((w, index));
+            }
+        }
+    }
+    Some(top.map_or(found, |(w, _)| w))
+}
+
+/// The bound of a rectangle, `None` when it holds no velocity-feasible node or the closed forms
+/// exclude it.
+fn rect_bound(grid: &GoalGrid, bounds: &Bounds, rect: Rect) -> Option<Real> {
+    if grid.count(rect) == 0 {
+        return None;
+    }
+    let (yd, z) = grid.hull(rect);
+    bounds.depth_bound(yd, z)
+}
+
+/// The refinement's candidates around `found`: an `m x m` grid over the grid cell centred on it.
+fn refinement(
+    grid: &GoalGrid,
+    found: &Witness,
+    options: &SearchGrid,
+) -> impl Iterator<Item = (Real, Real)> {
+    let m = options.refine.max(2);
+    let (d_yd, d_z) = grid.cell();
+    let (yd0, z0) = (found.state.yd, found.state.z);
+    (0..m).flat_map(move |a| {
+        let yd = yd0 + d_yd * ((a as Real + 0.5) / m as Real - 0.5);
+        (0..m).map(move |c| (yd, z0 + d_z * ((c as Real + 0.5) / m as Real - 0.5)))
+    })
+}
+
+/// The exhaustive reference: every node of `from`'s grid inside `to`'s domain box scored by
+/// [`try_node`], the deepest kept (the first in index order among equals), then refined over all
+/// the refinement's candidates. `grid` may be either kind of [`GoalGrid`] (only its nodes are used).
+pub fn witness_reference(
+    model: &Model,
+    from: &Policy,
+    to: &Policy,
+    grid: &GoalGrid,
+    options: &SearchGrid,
+) -> Option<Witness> {
+    let domain_box = to.domain_box()?;
+    let mut best: Option<Witness> = None;
+    for a in 0..grid.n {
+        for c in 0..grid.n {
+            let (yd, z) = grid.node(a, c);
+            if !(domain_box.yd.contains(yd) && domain_box.z.contains(z)) {
+                continue;
+            }
+            if let Some(w) = try_node(model, from, to, yd, z) {
+                if best.is_none_or(|b| w.depth > b.depth) {
+                    best = Some(w);
                 }
             }
         }
-        best
-    })?;
-    // Refine on a finer grid over the cell around the best node.
-    let m = grid.refine.max(2);
-    let (d_yd, d_z) = nodes.cell;
+    }
+    let found = best?;
     let mut best = found;
-    for a in 0..m {
-        let yd = found.state.yd + d_yd * ((a as Real + 0.5) / m as Real - 0.5);
-        for c in 0..m {
-            let z = found.state.z + d_z * ((c as Real + 0.5) / m as Real - 0.5);
-            if let Some(w) = try_node(model, from, to, yd, z) {
-                if w.depth > best.depth {
-                    best = w;
-                }
+    for (yd, z) in refinement(grid, &found, options) {
+        if let Some(w) = try_node(model, from, to, yd, z) {
+            if w.depth > best.depth {
+                best = w;
             }
         }
     }

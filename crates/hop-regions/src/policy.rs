@@ -343,6 +343,43 @@ impl Policy {
             .is_some_and(|v| self.velocity_feasible(v))
     }
 
+    /// A signed margin of the velocity part of `G_f` at the liftoff velocity `v' = (yd*, s)`:
+    /// `>= 0` exactly when `v'` is reached from every touchdown velocity of `D` within `U`
+    /// (what [`Policy::goal_velocity_contains`] tests, without the speed range), and 1-Lipschitz
+    /// in `v'`, so that `margin(v') < -r` proves the disc of radius `r` about `v'` infeasible:
+    /// ```text
+    /// margin = min( (min_S |v - c_hi v'| - r_hi |v'|) / (|c_hi| + r_hi),
+    ///               (r_lo |v'| - max_S |v - c_lo v'|) / (|c_lo| + r_lo),
+    ///               (yd* + t s - max_S (vy - t w)) / sqrt(1 + t^2)  for t = tan th_hi,  ... )
+    /// ```
+    /// `None` when the touchdown set is empty.
+    pub fn goal_velocity_margin(&self, liftoff_v: Vector2) -> Option<Real> {
+        let s = &self.touchdowns;
+        if s.is_empty() {
+            return None;
+        }
+        let speed = liftoff_v.length();
+        let centre = |c: Real| Vector2::new(c * liftoff_v.x, -c * liftoff_v.y);
+        let k = self.controls.k;
+        let (c_hi, r_hi) = disc(k.hi);
+        let mut margin = (s.min_distance(centre(c_hi)) - r_hi * speed) / (c_hi.abs() + r_hi);
+        let (c_lo, r_lo) = disc(k.lo);
+        margin = margin.min((r_lo * speed - s.max_distance(centre(c_lo))) / (c_lo.abs() + r_lo));
+        let theta = self.controls.theta;
+        let limit = std::f64::consts::FRAC_PI_2;
+        if theta.hi < limit {
+            let t = theta.hi.tan();
+            let m = liftoff_v.x + t * liftoff_v.y - s.max_linear(Vector2::new(1.0, -t));
+            margin = margin.min(m / (1.0 + t * t).sqrt());
+        }
+        if theta.lo > -limit {
+            let t = theta.lo.tan();
+            let m = s.min_linear(Vector2::new(1.0, -t)) - liftoff_v.x - t * liftoff_v.y;
+            margin = margin.min(m / (1.0 + t * t).sqrt());
+        }
+        Some(margin)
+    }
+
     /// Some allowed liftoff point can be reached by stance shifts in free space (else `G_f` is
     /// empty: for example forward steps on the last section before a step up, whose `dy >= 0`
     /// pushes the body into the wall). The shortest shift is the easiest: the liftoff point of the

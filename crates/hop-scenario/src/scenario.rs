@@ -7,8 +7,8 @@ use hop_sim::{Disturbances, SimConfig};
 use hop_terrain::{Surface, Terrain};
 
 use crate::format::rounded;
-use crate::schema::ScenarioDef;
-use crate::{Result, ScenarioError, validate};
+use crate::schema::{PieceDef, ScenarioDef};
+use crate::{Problem, Result, ScenarioError, validate};
 
 /// A validated scenario, made of library types.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,7 +46,52 @@ pub struct Scenario {
 /// every problem of the file, one per line, as `source: field = value: what is wrong`.
 pub fn load(source_name: &str, text: &str) -> Result<Scenario> {
     let def = parse(source_name, text)?;
-    validate::validate(source_name, &def)
+    Scenario::from_def(source_name, &def)
+}
+
+/// The scenario with its `terrain_generator` (if any) expanded into `terrain` pieces, appended
+/// after the given ones; a bad generator parameter is a problem `terrain_generator.FIELD`.
+pub fn expand_generator(source_name: &str, def: &ScenarioDef) -> Result<ScenarioDef> {
+    let Some(generator) = def.terrain_generator else {
+        return Ok(def.clone());
+    };
+    let g = generator.generator();
+    let invalid = |field: &str, value: String, message: &str| ScenarioError::Invalid {
+        source_name: source_name.to_owned(),
+        problems: vec![Problem::new(
+            format!("terrain_generator.{field}"),
+            value,
+            message,
+        )],
+    };
+    if let Some((field, message)) = g.check() {
+        let value = match field {
+            "length" => g.length,
+            "section" => g.section,
+            "steps" => g.steps,
+            "holes" => g.holes,
+            _ => g.walls,
+        };
+        return Err(invalid(field, rounded(value, 6), message));
+    }
+    let start = def.terrain.last().map_or(0.0, |p| p.span().1);
+    let Some(pieces) = g.pieces(start) else {
+        return Err(invalid("seed", g.seed.to_string(), "the generator failed"));
+    };
+    let mut out = def.clone();
+    out.terrain.extend(pieces.iter().map(|p| match p.surface {
+        Surface::Ground => PieceDef::Ground {
+            start: p.start,
+            end: p.end,
+            height: p.height,
+        },
+        Surface::Hole => PieceDef::Hole {
+            start: p.start,
+            end: p.end,
+            floor: Some(p.height),
+        },
+    }));
+    Ok(out)
 }
 
 /// Parses the text into the raw schema, without validating the values.
@@ -98,6 +143,9 @@ fn lower_first(s: &str) -> String {
 impl Scenario {
     /// Validates an already parsed scenario (see [`parse`]).
     pub fn from_def(source_name: &str, def: &ScenarioDef) -> Result<Scenario> {
+        if def.terrain_generator.is_some() {
+            return validate::validate(source_name, &expand_generator(source_name, def)?);
+        }
         validate::validate(source_name, def)
     }
 

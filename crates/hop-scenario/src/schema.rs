@@ -30,7 +30,8 @@ pub struct ScenarioDef {
     pub description: String,
     /// Physical parameters of the hopper.
     pub model: ModelDef,
-    /// The actual terrain, pieces sorted by start.
+    /// The actual terrain, pieces sorted by start (may be empty when `terrain_generator` is given).
+    #[serde(default)]
     pub terrain: Vec<PieceDef>,
     /// The terrain the planner sees (default: the actual terrain).
     #[serde(default)]
@@ -57,6 +58,55 @@ pub struct ScenarioDef {
     /// Integration step of the simulator, s.
     #[serde(default = "default_time_step")]
     pub time_step: Real,
+    /// A seeded rough terrain appended to `terrain` (from its end, or from 0 when it is empty).
+    #[serde(default)]
+    pub terrain_generator: Option<GeneratorDef>,
+}
+
+/// `terrain_generator: (seed: 1, length: 100.0, ...)`: see `hop_terrain::TerrainGenerator`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "Generator", default, deny_unknown_fields)]
+pub struct GeneratorDef {
+    /// Seed of the random draws.
+    pub seed: u64,
+    /// Length of the generated terrain, m.
+    pub length: Real,
+    /// Every piece is a whole number of sections of this length, m (default: the policies'
+    /// section length, 0.25).
+    pub section: Real,
+    /// Largest height change between neighbouring grounds, m.
+    pub steps: Real,
+    /// Probability that a piece is a hole.
+    pub holes: Real,
+    /// Probability that a piece is a wall.
+    pub walls: Real,
+}
+
+impl Default for GeneratorDef {
+    fn default() -> Self {
+        Self {
+            seed: 0,
+            length: 100.0,
+            section: GenerationParams::default().section_length,
+            steps: 0.2,
+            holes: 0.15,
+            walls: 0.05,
+        }
+    }
+}
+
+impl GeneratorDef {
+    /// The library's generator.
+    pub fn generator(&self) -> hop_terrain::TerrainGenerator {
+        hop_terrain::TerrainGenerator {
+            seed: self.seed,
+            length: self.length,
+            section: self.section,
+            steps: self.steps,
+            holes: self.holes,
+            walls: self.walls,
+        }
+    }
 }
 
 fn default_max_hops() -> usize {

@@ -16,7 +16,9 @@
 )]
 
 mod error;
+mod generate;
 mod terrain;
 
 pub use error::{Error, Result};
+pub use generate::{MAX_GENERATED_LENGTH, TerrainGenerator};
 pub use terrain::{Contact, ContactKind, HOLE_DEPTH, Piece, PieceSpec, Surface, Terrain};

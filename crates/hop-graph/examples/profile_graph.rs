@@ -1,0 +1,39 @@
+//! Builds the prepares graph of the paper terrain once and prints the counts and the time
+//! (a target for `valgrind --tool=callgrind`): `cargo run --release -p hop-graph --example
+//! profile_graph [-- reference] [threads]`.
+
+use std::time::Instant;
+
+use hop_dynamics::Params;
+use hop_graph::{GraphOptions, build, build_reference};
+use hop_regions::{GenerationParams, Model, generate};
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let reference = args.iter().any(|a| a == "reference");
+    let threads = args
+        .iter()
+        .find_map(|a| a.parse::<usize>().ok())
+        .unwrap_or(1);
+    let model = Model::new(Params::default(), &hop_fixtures::paper_terrain());
+    let policies = generate(&model, &GenerationParams::default())
+        .expect("generation")
+        .policies;
+    let options = GraphOptions {
+        threads: Some(threads),
+        ..Default::default()
+    };
+    let t = Instant::now();
+    let graph = if reference {
+        build_reference(&model, &policies, &options, &|| {})
+    } else {
+        build(&model, &policies, &options, &|| {})
+    };
+    println!(
+        "{} policies, {} edges in {:.3} s: {:?}",
+        policies.len(),
+        graph.edges().len(),
+        t.elapsed().as_secs_f64(),
+        graph.stats()
+    );
+}
