@@ -33,7 +33,7 @@ enum Cmd {
     Run(run::Args),
     /// Run the reactive and open-loop controllers over many disturbance seeds.
     Study(study::Args),
-    /// Run the criterion benchmarks.
+    /// Print the performance table (generate, graph, plan, decide) for 960 to 96,000 policies.
     Bench(bench::Args),
 }
 

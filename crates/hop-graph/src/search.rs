@@ -39,8 +39,10 @@
 //! that holds an axis-aligned rectangle of `2 w_yd / n` by `2 w_z / n` (twice the cell of `i`'s
 //! grid, `w` the goal box's widths) holds a node, so such an intersection is never missed.
 
+use std::cell::RefCell;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
+use std::rc::Rc;
 
 use hop_dynamics::{Apex, Interval, Real, Vector2};
 use hop_regions::{Model, Policy};
@@ -59,7 +61,7 @@ pub struct Witness {
 pub struct SearchGrid {
     /// Nodes per axis of the grid over a policy's goal box in `(yd*, z*)`.
     pub nodes: usize,
-    /// Nodes per axis of the refinement in the cell around the best node.
+    /// Nodes per axis of the refinement in the cell around the best node (0: no refinement).
     pub refine: usize,
 }
 
@@ -90,7 +92,7 @@ const SLACK: Real = 1e-9;
 /// How much shallower than the deepest node of the grid the fast search's witness may be (before
 /// the refinement): the depth has plateaus (where the landing term binds, every centred candidate
 /// is as deep, up to round-off), on which the branch and bound stops at the first node found.
-pub const DEPTH_TOLERANCE: Real = 1e-6;
+pub const DEPTH_TOLERANCE: Real = 0.01;
 
 /// A rectangle of grid nodes `[a0, a1) x [c0, c1)` (`a` indexes `yd*`, `c` indexes `z*`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -127,6 +129,8 @@ pub struct GoalGrid {
     n: usize,
     /// Prefix sums of the feasibility marks, `(n + 1) x (n + 1)`, row `a`, column `c`.
     prefix: Vec<u32>,
+    /// The travel times `T(z*)` of the grid's rows, per target surface height (its bits).
+    times: RefCell<Vec<(u64, Rc<[Real]>)>>,
 }
 
 impl GoalGrid {
@@ -149,6 +153,7 @@ impl GoalGrid {
             z: b.z,
             n,
             prefix: Vec::new(),
+            times: RefCell::new(Vec::new()),
         };
         let mut marks = vec![false; n * n];
         let all = Rect {
@@ -243,6 +248,20 @@ impl GoalGrid {
         (Interval::new(yd_lo, yd_hi), Interval::new(z_lo, z_hi))
     }
 
+    /// The travel times `T(z*)` of the rows towards `bounds`' target surface (cached).
+    fn travel_times(&self, bounds: &Bounds) -> Rc<[Real]> {
+        let key = bounds.to_surface.to_bits();
+        let mut cache = self.times.borrow_mut();
+        if let Some((_, t)) = cache.iter().find(|(k, _)| *k == key) {
+            return Rc::clone(t);
+        }
+        let t: Rc<[Real]> = (0..self.n)
+            .map(|c| bounds.travel_time(self.node(0, c).1))
+            .collect();
+        cache.push((key, Rc::clone(&t)));
+        t
+    }
+
     /// Grid spacing in `yd*` and `z*`.
     fn cell(&self) -> (Real, Real) {
         (
@@ -328,20 +347,68 @@ struct Bounds {
     g: Real,
     from_surface: Real,
     to_surface: Real,
-    /// `yd*` allowed by both sets.
+    /// `yd*` allowed by both sets (grown by the slack).
     speed: Interval,
-    /// `j`'s speed range `R_V` (a term of the depth).
-    speed_in: Interval,
+    /// `h_min` of `j` (less the slack).
     min_height: Real,
-    energy: Interval,
-    heights: Interval,
+    /// `j`'s energy range (grown by the slack).
+    energy_near: Interval,
     /// The allowed travel `yd* T(z*)`.
     band: Interval,
+    /// The band grown by the slack.
+    band_near: Interval,
     /// `i`'s liftoff range.
     liftoff: Interval,
-    /// `j`'s section and the flat ground around it.
+    /// The middle of `j`'s section.
+    section_mid: Real,
     span: Interval,
-    ground: Interval,
+    /// The terms of the depth: speed in `R_V` (when it has a width), equivalent height in `R_E`,
+    /// flight height, touchdown on the section, touchdown on the flat ground (over 4 sections).
+    speed_term: Option<Tent>,
+    energy_term: Tent,
+    height_term: Tent,
+    section_term: Tent,
+    landing_term: Tent,
+}
+
+/// `min(x - lo, hi - x) / width` (`Interval::normalised_depth` with a given scale) and its
+/// largest value over a range.
+#[derive(Debug, Clone, Copy)]
+struct Tent {
+    lo: Real,
+    hi: Real,
+    mid: Real,
+    scale: Real,
+}
+
+impl Tent {
+    fn new(of: Interval, width: Real) -> Self {
+        Self {
+            lo: of.lo,
+            hi: of.hi,
+            mid: of.mid(),
+            scale: if width > 0.0 { 1.0 / width } else { 1.0 },
+        }
+    }
+
+    /// The largest value over `[lo, hi]`: at the point of the range nearest the middle.
+    #[inline]
+    fn best_over(&self, lo: Real, hi: Real) -> Real {
+        let x = max(lo, min(self.mid, hi));
+        min(x - self.lo, self.hi - x) * self.scale
+    }
+}
+
+/// `a.min(b)` for numbers that are not NaN.
+#[inline]
+fn min(a: Real, b: Real) -> Real {
+    if a < b { a } else { b }
+}
+
+/// `a.max(b)` for numbers that are not NaN.
+#[inline]
+fn max(a: Real, b: Real) -> Real {
+    if a > b { a } else { b }
 }
 
 impl Bounds {
@@ -350,19 +417,27 @@ impl Bounds {
         let section = to.section();
         let span = section.span();
         let energy = to.energy();
+        let near = |i: Interval| Interval::new(i.lo - SLACK, i.hi + SLACK);
+        let band = Interval::new(span.lo - liftoff.hi, span.hi - liftoff.lo);
+        let speed_in = to.speed_in();
+        let heights = Interval::new(to.min_height(), energy.hi.max(to.min_height()));
         Some(Self {
             g: model.gravity(),
             from_surface: from.surface_height(),
             to_surface: to.surface_height(),
-            speed: to.speed_in().intersect(&from.speed_out())?,
-            speed_in: to.speed_in(),
-            min_height: to.min_height(),
-            energy,
-            heights: Interval::new(to.min_height(), energy.hi.max(to.min_height())),
-            band: Interval::new(span.lo - liftoff.hi, span.hi - liftoff.lo),
+            speed: near(speed_in.intersect(&from.speed_out())?),
+            min_height: to.min_height() - SLACK,
+            energy_near: near(energy),
+            band,
+            band_near: near(band),
             liftoff,
+            section_mid: span.mid(),
             span,
-            ground: section.ground,
+            speed_term: (speed_in.width() > 0.0).then(|| Tent::new(speed_in, speed_in.width())),
+            energy_term: Tent::new(energy, energy.width()),
+            height_term: Tent::new(heights, heights.width()),
+            section_term: Tent::new(span, span.width()),
+            landing_term: Tent::new(section.ground, 4.0 * span.width()),
         })
     }
 
@@ -377,34 +452,47 @@ impl Bounds {
     /// An upper bound of [`try_node`]'s depth over the points with `yd*` in `yd` and `z*` in `z`,
     /// or `None` when no such point passes it.
     fn depth_bound(&self, yd: Interval, z: Interval) -> Option<Real> {
-        let near = |i: Interval| Interval::new(i.lo - SLACK, i.hi + SLACK);
-        let yd_in = yd.intersect(&near(self.speed))?;
-        if !(z.hi - self.from_surface > 0.0) {
+        let times = (self.travel_time(z.lo), self.travel_time(z.hi));
+        self.depth_bound_with(yd, z, times)
+    }
+
+    /// [`Bounds::depth_bound`] with the travel times at both ends of `z` given: each condition of
+    /// [`try_node`] that does not involve the terrain, in interval arithmetic over the ranges, then
+    /// [`depth_bound`].
+    #[inline]
+    fn depth_bound_with(&self, yd: Interval, z: Interval, times: (Real, Real)) -> Option<Real> {
+        // yd* in both speed ranges.
+        let (v_lo, v_hi) = (max(yd.lo, self.speed.lo), min(yd.hi, self.speed.hi));
+        if !(v_lo <= v_hi) || !(z.hi - self.from_surface > 0.0) {
             return None;
         }
-        let h = Interval::new(z.lo - self.to_surface, z.hi - self.to_surface);
-        if h.hi < self.min_height - SLACK {
+        // Flight height above j's surface at least h_min.
+        let (h_lo, h_hi) = (z.lo - self.to_surface, z.hi - self.to_surface);
+        if h_hi < self.min_height {
             return None;
         }
+        // Equivalent height h + yd*^2 / 2g in R_E.
         let (sq_lo, sq_hi) = if yd.lo <= 0.0 && yd.hi >= 0.0 {
-            (0.0, yd.lo.powi(2).max(yd.hi.powi(2)))
+            (0.0, max(yd.lo * yd.lo, yd.hi * yd.hi))
         } else {
-            let (a, b) = (yd.lo.powi(2), yd.hi.powi(2));
-            (a.min(b), a.max(b))
+            let (a, b) = (yd.lo * yd.lo, yd.hi * yd.hi);
+            (min(a, b), max(a, b))
         };
-        let two_g = 2.0 * self.g;
-        let equivalent = Interval::new(h.lo + sq_lo / two_g, h.hi + sq_hi / two_g);
-        equivalent.intersect(&near(self.energy))?;
-        let (t0, t1) = (self.travel_time(z.lo), self.travel_time(z.hi));
-        let products = [yd.lo * t0, yd.lo * t1, yd.hi * t0, yd.hi * t1];
-        let (p_lo, p_hi) = products
-            .iter()
-            .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &p| {
-                (lo.min(p), hi.max(p))
-            });
-        Interval::new(p_lo, p_hi).intersect(&near(self.band))?;
-        let touchdown = Interval::new(self.touchdown(p_lo), self.touchdown(p_hi));
-        depth_bound(self, yd_in, h, equivalent, touchdown).filter(|&d| d > 0.0)
+        let inv_two_g = 0.5 / self.g;
+        let (e_lo, e_hi) = (h_lo + sq_lo * inv_two_g, h_hi + sq_hi * inv_two_g);
+        if e_hi < self.energy_near.lo || e_lo > self.energy_near.hi {
+            return None;
+        }
+        // The travel yd* T(z*) in the band.
+        let (t0, t1) = times;
+        let (a, b, c, d) = (yd.lo * t0, yd.lo * t1, yd.hi * t0, yd.hi * t1);
+        let p_lo = min(min(a, b), min(c, d));
+        let p_hi = max(max(a, b), max(c, d));
+        if p_hi < self.band_near.lo || p_lo > self.band_near.hi {
+            return None;
+        }
+        let touchdown = (self.touchdown(p_lo), self.touchdown(p_hi));
+        depth_bound(self, (v_lo, v_hi), (h_lo, h_hi), (e_lo, e_hi), touchdown)
     }
 
     /// The candidate's touchdown point for the travel `p = yd* T(z*)` (clamped into the band):
@@ -412,40 +500,37 @@ impl Bounds {
     /// nondecreasing in `p`.
     #[inline]
     fn touchdown(&self, p: Real) -> Real {
-        let p = p.clamp(self.band.lo, self.band.hi);
-        let lo = (self.liftoff.lo + p).max(self.span.lo);
-        let hi = (self.liftoff.hi + p).min(self.span.hi);
-        self.span.mid().clamp(lo.min(hi), lo.max(hi))
+        let p = max(self.band.lo, min(p, self.band.hi));
+        let lo = max(self.liftoff.lo + p, self.span.lo);
+        let hi = min(self.liftoff.hi + p, self.span.hi);
+        let (lo, hi) = (min(lo, hi), max(lo, hi));
+        max(lo, min(self.section_mid, hi))
     }
 }
 
 /// An upper bound of [`try_node`]'s depth, `Policy::safety_depth`, over the candidates whose
-/// speed, flight height and equivalent height above `j`'s surface and touchdown point lie in the
-/// given ranges: each term of the depth (a tent over its interval: speed in `R_V`, equivalent
-/// height in `R_E`, flight height, touchdown on the section, touchdown on the flat ground) at its
-/// best point of the range, the smallest of them, plus a round-off slack.
+/// speed, flight height, equivalent height above `j`'s surface and touchdown point lie in the
+/// given ranges `(lo, hi)`: each term of the depth (a tent over its interval: speed in `R_V`,
+/// equivalent height in `R_E`, flight height, touchdown on the section, touchdown on the flat
+/// ground) at its best point of the range, the smallest of them, plus a round-off slack; `None`
+/// when it is not positive.
+#[inline]
 fn depth_bound(
     b: &Bounds,
-    speed: Interval,
-    height: Interval,
-    equivalent: Interval,
-    touchdown: Interval,
+    speed: (Real, Real),
+    height: (Real, Real),
+    equivalent: (Real, Real),
+    touchdown: (Real, Real),
 ) -> Option<Real> {
-    let tent =
-        |of: Interval, range: Interval| of.normalised_depth(of.mid().clamp(range.lo, range.hi));
-    let landing = {
-        let t = b.ground.mid().clamp(touchdown.lo, touchdown.hi);
-        (t - b.ground.lo).min(b.ground.hi - t) / (4.0 * b.span.width())
-    };
-    let mut bound = landing
-        .min(0.5)
-        .min(tent(b.span, touchdown))
-        .min(tent(b.energy, equivalent))
-        .min(tent(b.heights, height).min(0.5));
-    if b.speed_in.width() > 0.0 {
-        bound = bound.min(tent(b.speed_in, speed));
+    let mut bound = min(0.5, b.landing_term.best_over(touchdown.0, touchdown.1));
+    bound = min(bound, b.section_term.best_over(touchdown.0, touchdown.1));
+    bound = min(bound, b.energy_term.best_over(equivalent.0, equivalent.1));
+    bound = min(bound, b.height_term.best_over(height.0, height.1));
+    if let Some(t) = &b.speed_term {
+        bound = min(bound, t.best_over(speed.0, speed.1));
     }
-    Some(bound + SLACK)
+    let bound = bound + SLACK;
+    (bound > 0.0).then_some(bound)
 }
 
 /// A rectangle waiting in the branch and bound, ordered by its bound.
@@ -500,10 +585,11 @@ pub fn witness(
         let (c0, c1) = grid.index_range(grid.z, domain_box.z)?;
         let rect = Rect { a0, a1, c0, c1 };
         work.bounded += 1;
-        let bound = rect_bound(grid, &bounds, rect)?;
-        Some((bounds, Pending { bound, rect }))
+        let times = grid.travel_times(&bounds);
+        let bound = rect_bound(grid, &bounds, &times, rect)?;
+        Some((bounds, times, Pending { bound, rect }))
     })();
-    let Some((bounds, top)) = top else {
+    let Some((bounds, times, top)) = top else {
         work.rejected_closed_form = true;
         return None;
     };
@@ -530,13 +616,24 @@ pub fn witness(
         }
         for half in rect.split() {
             work.bounded += 1;
-            if let Some(bound) = rect_bound(grid, &bounds, half) {
+            if let Some(bound) = rect_bound(grid, &bounds, &times, half) {
                 heap.push(Pending { bound, rect: half });
             }
         }
     }
     let (found, _) = best?;
-    // The refinement: the same candidates as the reference, the hopeless ones skipped.
+    // The refinement: the same candidates as the reference, the hopeless ones skipped (all of
+    // them when the bound over the refined cell promises nothing deeper).
+    let (d_yd, d_z) = grid.cell();
+    let (yd0, z0) = (found.state.yd, found.state.z);
+    work.bounded += 1;
+    let cell = bounds.depth_bound(
+        Interval::new(yd0 - 0.5 * d_yd, yd0 + 0.5 * d_yd),
+        Interval::new(z0 - 0.5 * d_z, z0 + 0.5 * d_z),
+    );
+    if options.refine == 0 || cell.is_none_or(|b| b <= found.depth + DEPTH_TOLERANCE) {
+        return Some(found);
+    }
     let mut candidates: Vec<(Real, usize, Real, Real)> = refinement(grid, &found, options)
         .enumerate()
         .filter_map(|(index, (yd, z))| {
@@ -563,12 +660,12 @@ pub fn witness(
 
 /// The bound of a rectangle, `None` when it holds no velocity-feasible node or the closed forms
 /// exclude it.
-fn rect_bound(grid: &GoalGrid, bounds: &Bounds, rect: Rect) -> Option<Real> {
+fn rect_bound(grid: &GoalGrid, bounds: &Bounds, times: &[Real], rect: Rect) -> Option<Real> {
     if grid.count(rect) == 0 {
         return None;
     }
     let (yd, z) = grid.hull(rect);
-    bounds.depth_bound(yd, z)
+    bounds.depth_bound_with(yd, z, (times[rect.c0], times[rect.c1 - 1]))
 }
 
 /// The refinement's candidates around `found`: an `m x m` grid over the grid cell centred on it.
@@ -577,7 +674,7 @@ fn refinement(
     found: &Witness,
     options: &SearchGrid,
 ) -> impl Iterator<Item = (Real, Real)> {
-    let m = options.refine.max(2);
+    let m = options.refine;
     let (d_yd, d_z) = grid.cell();
     let (yd0, z0) = (found.state.yd, found.state.z);
     (0..m).flat_map(move |a| {

@@ -61,3 +61,22 @@ pub fn small() -> &'static World {
     static WORLD: OnceLock<World> = OnceLock::new();
     WORLD.get_or_init(|| World::new(&small_terrain(), Some(4)))
 }
+
+/// A randomly generated terrain (seeded): 12 m of steps, holes and walls.
+pub fn random_terrain(seed: u64) -> Terrain {
+    let generator = hop_terrain::TerrainGenerator {
+        seed,
+        length: 12.0,
+        section: 0.25,
+        steps: 0.25,
+        holes: 0.2,
+        walls: 0.15,
+    };
+    Terrain::new(&generator.pieces(0.0).unwrap()).unwrap()
+}
+
+/// The generated world built on four threads, shared by the tests.
+pub fn random() -> &'static World {
+    static WORLD: OnceLock<World> = OnceLock::new();
+    WORLD.get_or_init(|| World::new(&random_terrain(11), Some(4)))
+}

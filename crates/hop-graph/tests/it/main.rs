@@ -2,6 +2,7 @@
 //! pruning, and the views (`preparing`, petgraph).
 
 mod common;
+mod reference;
 
 use common::*;
 use hop_dynamics::Apex;
@@ -237,9 +238,10 @@ fn pruning_by_boxes_loses_no_pair() {
         meeting > 1000,
         "too few intersecting pairs found: {meeting}"
     );
-    // The search may miss thin intersections, but not many.
+    // The search may miss intersections that hold no grid node, or where the centred candidate
+    // of every node is blocked by the terrain, but not many (6 of 6,979 when written).
     assert!(
-        missed * 20 <= meeting,
+        missed * 500 <= meeting,
         "the witness search misses {missed} of {meeting} intersecting pairs"
     );
 }

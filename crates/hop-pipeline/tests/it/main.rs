@@ -46,8 +46,12 @@ fn summary(p: &Prepared, runs: &Runs) -> String {
 #[test]
 fn scenario_snapshots() {
     insta::glob!("../../../../scenarios", "*.ron", |path| {
-        let (p, runs) = run_file(path);
         let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        // 96,000 policies: a command (`cargo xtask run scenarios/long-1km.ron`), not a test.
+        if name == "long-1km" {
+            return;
+        }
+        let (p, runs) = run_file(path);
         insta::with_settings!({ snapshot_suffix => name, prepend_module_to_snapshot => false }, {
             insta::assert_snapshot!("policy_sequence", summary(&p, &runs));
         });

@@ -1,0 +1,179 @@
+//! The fast construction against the exhaustive reference, and `edges_between`.
+
+use hop_graph::search::GoalGrid;
+use hop_graph::{
+    Edge, GraphOptions, build, build_reference, edges_between, reference_edges_between,
+};
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::common::*;
+
+/// Compares fast edges with the reference's over the same pairs: the same pairs, and each fast
+/// witness at least as deep as the reference's deepest node up to the search's tolerance (the
+/// reference runs without refinement; both are exact: the fast witnesses are checked in
+/// `every_edge_holds_an_exact_witness`, the reference's here).
+fn compare(name: &str, w: &World, fast: &[Edge], reference: &[Edge]) {
+    let pairs = |e: &[Edge]| e.iter().map(|e| (e.from, e.to)).collect::<Vec<_>>();
+    let (f, r) = (pairs(fast), pairs(reference));
+    let missed: Vec<_> = r.iter().filter(|p| f.binary_search(p).is_err()).collect();
+    let extra: Vec<_> = f.iter().filter(|p| r.binary_search(p).is_err()).collect();
+    assert!(
+        missed.is_empty() && extra.is_empty(),
+        "{name}: {} reference edges missed ({:?}...), {} edges not in the reference ({:?}...)",
+        missed.len(),
+        missed.iter().take(5).collect::<Vec<_>>(),
+        extra.len(),
+        extra.iter().take(5).collect::<Vec<_>>()
+    );
+    let mut worst: f64 = 0.0;
+    let mut identical = 0;
+    for (a, b) in fast.iter().zip(reference) {
+        let (from, to) = (&w.policies[b.from], &w.policies[b.to]);
+        assert!(
+            from.goal_contains(&w.model, &b.witness) && to.domain_contains(&w.model, &b.witness),
+            "{name}: reference witness not exact"
+        );
+        worst = worst.max(b.depth - a.depth);
+        identical += usize::from(a == b);
+    }
+    println!(
+        "{name}: {} edges equal to the reference's; {identical} identical witnesses; the reference's \
+         deepest node is at most {worst:.2e} deeper than the fast witness",
+        fast.len()
+    );
+    assert!(
+        worst <= 1e-6,
+        "{name}: a reference node is {worst} deeper than the fast witness"
+    );
+}
+
+#[test]
+fn the_fast_graph_equals_the_reference_on_the_small_terrain() {
+    let w = small();
+    let options = reference_options();
+    let reference = build_reference(&w.model, &w.policies, &options, &|| {});
+    compare("small", w, w.graph.edges(), reference.edges());
+    println!(
+        "fast {:?}\nreference {:?}",
+        w.graph.stats(),
+        reference.stats()
+    );
+}
+
+/// The reference's options: the default grid, no refinement (its best node, which the fast
+/// witness must match before its own refinement), four threads.
+fn reference_options() -> GraphOptions {
+    let mut options = GraphOptions {
+        threads: Some(4),
+        ..Default::default()
+    };
+    options.grid.refine = 0;
+    options
+}
+
+/// The reference is slow: it is run from a random tenth of the sources to every target.
+fn compare_from_some_sources(name: &str, w: &World, seed: u64) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let sources: Vec<usize> = (0..w.policies.len())
+        .filter(|_| rng.random_bool(0.1))
+        .collect();
+    let all: Vec<usize> = (0..w.policies.len()).collect();
+    let options = reference_options();
+    let reference = reference_edges_between(&w.model, &w.policies, &sources, &all, &options);
+    let fast: Vec<Edge> = w
+        .graph
+        .edges()
+        .iter()
+        .filter(|e| sources.binary_search(&e.from).is_ok())
+        .copied()
+        .collect();
+    assert!(reference.len() > 500, "{name}: too few edges to compare");
+    compare(name, w, &fast, &reference);
+}
+
+#[test]
+fn the_fast_graph_equals_the_reference_on_the_paper_terrain() {
+    compare_from_some_sources("e2e", e2e(), 1);
+}
+
+#[test]
+fn the_fast_graph_equals_the_reference_on_a_generated_terrain() {
+    compare_from_some_sources("random", random(), 2);
+}
+
+#[test]
+fn certified_velocity_marks_equal_the_exhaustive_ones() {
+    for (name, w) in [("small", small()), ("e2e", e2e()), ("random", random())] {
+        let mut feasible = 0;
+        for p in &w.policies {
+            for n in [7, 64] {
+                let fast = GoalGrid::new(&w.model, p, n);
+                let exhaustive = GoalGrid::exhaustive(&w.model, p, n);
+                assert_eq!(fast, exhaustive, "{name}: {} on {n} nodes", p.name());
+                feasible += fast.map_or(0, |g| g.feasible_count());
+            }
+        }
+        assert!(feasible > 0, "{name}: no feasible node at all");
+    }
+}
+
+#[test]
+fn edges_between_all_policies_is_the_graph() {
+    for (name, w) in [("small", small()), ("random", random())] {
+        let all: Vec<usize> = (0..w.policies.len()).collect();
+        let options = GraphOptions {
+            threads: Some(2),
+            ..Default::default()
+        };
+        let edges = edges_between(&w.model, &w.policies, &all, &all, &options);
+        assert_eq!(edges.as_slice(), w.graph.edges(), "{name}");
+    }
+}
+
+#[test]
+fn edges_between_subsets_are_the_subsets_of_the_graph() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for (name, w) in [("small", small()), ("random", random())] {
+        let n = w.policies.len();
+        for round in 0..6 {
+            let mut ids: Vec<usize> = (0..n).collect();
+            ids.shuffle(&mut rng);
+            let sources: Vec<usize> = ids[..rng.random_range(1..n / 3)].to_vec();
+            ids.shuffle(&mut rng);
+            let targets: Vec<usize> = ids[..rng.random_range(1..n / 2)].to_vec();
+            let options = GraphOptions {
+                threads: Some(1 + round % 2),
+                ..Default::default()
+            };
+            let edges = edges_between(&w.model, &w.policies, &sources, &targets, &options);
+            let expected: Vec<Edge> = w
+                .graph
+                .edges()
+                .iter()
+                .filter(|e| sources.contains(&e.from) && targets.contains(&e.to))
+                .copied()
+                .collect();
+            assert_eq!(edges, expected, "{name}: round {round}");
+        }
+    }
+}
+
+#[test]
+fn a_graph_over_a_subset_of_policies_keeps_their_edges() {
+    // An edge depends only on its two policies: the graph of the policies of the first half of
+    // the map (re-numbered) holds exactly the edges of the whole graph between them.
+    let w = small();
+    let half = w.policies.len() / 2;
+    let sub = &w.policies[..half];
+    let graph = build(&w.model, sub, &GraphOptions::default(), &|| {});
+    let expected: Vec<Edge> = w
+        .graph
+        .edges()
+        .iter()
+        .filter(|e| e.from < half && e.to < half)
+        .copied()
+        .collect();
+    assert_eq!(graph.edges(), expected.as_slice());
+}
