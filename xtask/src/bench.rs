@@ -212,11 +212,11 @@ fn print_table(columns: &[Column], threads: usize) {
         "rejected: branch and bound, no node tried",
         each(&|c| count(c.stats.rejected_search)),
     );
-    row("pairs tested exactly", each(&|c| count(c.stats.tested)));
     row(
-        "rejected: exact tests of every node tried",
-        each(&|c| count(c.stats.tested - c.stats.edges)),
+        "answered by an identical domain (ff=fb, bb=bf)",
+        each(&|c| count(c.stats.shared_domain)),
     );
+    row("pairs tested exactly", each(&|c| count(c.stats.tested)));
     row(
         "points scored exactly",
         each(&|c| count(c.stats.exact_tests)),

@@ -4,7 +4,7 @@ use hop_dynamics::{Apex, Real};
 use hop_regions::{Model, Policy};
 use petgraph::graph::DiGraph;
 
-use crate::search::{GoalGrid, PairWork, SearchGrid, witness, witness_reference};
+use crate::search::{GoalGrid, PairWork, SearchGrid, Witness, witness, witness_reference};
 
 /// An edge `from -> to`: `from` can prepare `to`, `G_f(from) ∩ D(to) ≠ ∅`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,6 +46,9 @@ pub struct GraphStats {
     pub rejected_search: usize,
     /// Pairs with at least one point scored exactly (`try_node`).
     pub tested: usize,
+    /// Searched pairs whose target has the domain of an earlier target of the same source (the
+    /// kinds `ff` and `fb`, `bb` and `bf` differ only in their goal sets): the answer is shared.
+    pub shared_domain: usize,
     /// Points scored exactly, over all pairs.
     pub exact_tests: usize,
     /// Rectangles of nodes (and refinement points) bounded in closed form, over all pairs.
@@ -64,6 +67,7 @@ impl GraphStats {
             rejected_closed_form: self.rejected_closed_form + other.rejected_closed_form,
             rejected_search: self.rejected_search + other.rejected_search,
             tested: self.tested + other.tested,
+            shared_domain: self.shared_domain + other.shared_domain,
             exact_tests: self.exact_tests + other.exact_tests,
             bounded: self.bounded + other.bounded,
             edges: self.edges + other.edges,
@@ -185,6 +189,7 @@ pub(crate) fn edges_from(
     let Some(grid) = grid else {
         return (out, stats);
     };
+    let mut shared: Vec<(DomainKey, Option<Witness>)> = Vec::new();
     // Domain boxes sorted by their lower y end: those starting after the goal box's end are out.
     let end = by_y.partition_point(|&(lo, _, _)| lo <= goal_box.y.hi);
     for &(_, hi, to) in &by_y[..end] {
@@ -202,6 +207,16 @@ pub(crate) fn edges_from(
         stats.searched += 1;
         let found = match method {
             Method::Fast => {
+                // Kinds that differ only in their goal sets (ff and fb, bb and bf) share the
+                // domain: the search towards the second gives what it gave towards the first.
+                let key = domain_key(target);
+                if let Some((_, w)) = shared.iter().find(|(k, _)| *k == key) {
+                    stats.shared_domain += 1;
+                    if let Some(w) = *w {
+                        out.push(edge(from, to, target, w));
+                    }
+                    continue;
+                }
                 let mut work = PairWork::default();
                 let w = witness(model, from, target, &grid, &options.grid, &mut work);
                 stats.exact_tests += work.exact_tests;
@@ -213,6 +228,7 @@ pub(crate) fn edges_from(
                 } else {
                     stats.tested += 1;
                 }
+                shared.push((key, w));
                 w
             }
             Method::Reference => {
@@ -221,18 +237,41 @@ pub(crate) fn edges_from(
             }
         };
         if let Some(w) = found {
-            out.push(Edge {
-                from: from.id(),
-                to,
-                witness: w.state,
-                depth: w.depth,
-                height: w.state.z - target.surface_height(),
-            });
+            out.push(edge(from, to, target, w));
         }
     }
     out.sort_by_key(|e| e.to);
     stats.edges = out.len();
     (out, stats)
+}
+
+/// The edge `from -> to` with witness `w`.
+fn edge(from: &Policy, to: usize, target: &Policy, w: Witness) -> Edge {
+    Edge {
+        from: from.id(),
+        to,
+        witness: w.state,
+        depth: w.depth,
+        height: w.state.z - target.surface_height(),
+    }
+}
+
+/// What a policy's domain, its safety depth and its part of the witness search depend on: the
+/// section, the speed range, the energy range and the minimum height (bits).
+type DomainKey = (usize, [u64; 5]);
+
+fn domain_key(p: &Policy) -> DomainKey {
+    let (v, e) = (p.speed_in(), p.energy());
+    (
+        p.section().index,
+        [
+            v.lo.to_bits(),
+            v.hi.to_bits(),
+            e.lo.to_bits(),
+            e.hi.to_bits(),
+            p.min_height().to_bits(),
+        ],
+    )
 }
 
 /// The edges from every policy of `sources` to those of `targets`, in parallel over the sources,

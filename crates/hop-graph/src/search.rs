@@ -92,7 +92,7 @@ const SLACK: Real = 1e-9;
 /// How much shallower than the deepest node of the grid the fast search's witness may be (before
 /// the refinement): the depth has plateaus (where the landing term binds, every centred candidate
 /// is as deep, up to round-off), on which the branch and bound stops at the first node found.
-pub const DEPTH_TOLERANCE: Real = 0.01;
+pub const DEPTH_TOLERANCE: Real = 1e-3;
 
 /// A rectangle of grid nodes `[a0, a1) x [c0, c1)` (`a` indexes `yd*`, `c` indexes `z*`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
