@@ -4,9 +4,17 @@
 //! Built once per terrain and reusable for any goal. Pairs are pruned by the reach of a flight
 //! (the goal box of `i`, which bounds where the apex after `i` can be, must overlap the domain box
 //! of `j`, which bounds the apexes from which `j`'s section can be reached), then by the boxes in
-//! `z` and `yd`; the remaining pairs are searched for a witness (see [`search`]). Every edge holds a
-//! witness that passes both exact membership tests: the point of the intersection found deepest
-//! inside `D(j)`, which the planner uses as the goal point of `i` (the "maximally safe" choice).
+//! `z` and `yd`; the remaining pairs are searched for a witness (see [`search`]): closed-form
+//! bounds reject most of them before any point is tried, and a branch and bound over `i`'s grid of
+//! `(yd*, z*)` nodes finds exactly the pairs that the exhaustive reference ([`build_reference`])
+//! finds. Every edge holds a witness that passes both exact membership tests: a point of the
+//! intersection as deep inside `D(j)` as the reference's deepest node (up to
+//! `search::DEPTH_TOLERANCE`), which the planner uses as the goal point of `i` (the "maximally
+//! safe" choice).
+//!
+//! An edge depends only on the model, its two policies and the options, never on the other
+//! policies or the thread count: [`edges_between`] searches the edges between chosen policies (an
+//! incremental repair after a map change) and gives exactly what [`build`] gives.
 //!
 //! The crate knows policies and their regions; it knows nothing of goals, priorities or runs.
 #![cfg_attr(

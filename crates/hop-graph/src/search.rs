@@ -16,23 +16,27 @@
 //!
 //! **The nodes.** Each policy `i` has an `n x n` grid of `(yd*, z*)` nodes (cell centres) over its
 //! goal box, [`GoalGrid`]; a node whose liftoff velocity is infeasible from some state of `D(i)`
-//! is marked (the part of `G_f` that depends on `(yd*, z*)` only). The velocity marks are
-//! certified cell by cell: `Policy::goal_velocity_margin` is 1-Lipschitz in the liftoff velocity,
-//! so one evaluation at a cell's centre decides the whole cell unless the margin is within the
-//! cell's half diagonal; only those cells are subdivided, down to single nodes tested exactly.
+//! is left unmarked (the part of `G_f` that depends on `(yd*, z*)` only). The marks are certified
+//! cell by cell: `Policy::goal_velocity_margin` is 1-Lipschitz in the liftoff velocity, so one
+//! evaluation at a cell's centre decides the whole cell unless the margin is within the cell's
+//! half diagonal; only those cells are subdivided, down to cells of 4 x 4 nodes, which stay
+//! marked (possibly feasible: the exact test comes when a node is scored).
 //!
 //! **The reference** ([`witness_reference`]) tries every node of `i`'s grid inside `j`'s domain
 //! box exactly, keeps the deepest (first in `(yd*, z*)` index order among equals), then refines on
 //! an `m x m` grid over the cell around it.
 //!
-//! **The fast search** ([`witness`]) returns the same witness, bit for bit, while trying few nodes:
-//! a best-first branch and bound over rectangles of nodes. For a rectangle it bounds, in closed
-//! form (interval arithmetic over the nodes' `yd*` and `z*`), the conditions of `D(j)` that do not
-//! involve `y*` (speed, minimum height, energy), the travel band above, and the safety depth
-//! ([`depth_bound`]), and counts the velocity-feasible nodes (prefix sums). A rectangle that fails
-//! one of them holds no node that passes [`try_node`]; the others are split, most promising first,
-//! until the best node found is at least as deep as every bound left. The refinement is pruned the
-//! same way. Every returned point passes both exact tests by construction.
+//! **The fast search** ([`witness`]) finds an edge exactly when the reference does, with a
+//! witness at most [`DEPTH_TOLERANCE`] shallower than the reference's deepest node, while trying
+//! few nodes: a depth-first branch and bound over rectangles of nodes. For a rectangle it bounds,
+//! in closed form (interval arithmetic over the nodes' `yd*` and `z*`), the conditions of `D(j)`
+//! that do not involve `y*` (speed, minimum height, energy), the travel band above, and the safety
+//! depth (`depth_bound`: each of its terms at its best point, the candidate's touchdown range
+//! included), and counts the velocity-feasible nodes (prefix sums). A rectangle that fails one of
+//! them holds no node that passes [`try_node`] (it is *certified empty*); the others are split,
+//! the more promising half first, down to single nodes, which are scored exactly; a rectangle is
+//! dropped once the best node found is within the tolerance of its bound. The refinement is pruned
+//! the same way. Every returned point passes both exact tests by construction.
 //!
 //! **What can be missed.** Exactly what the reference misses: an intersection whose `(yd*, z*)`
 //! projection (where the centred candidate is free of the terrain) contains no node. A projection
@@ -40,8 +44,6 @@
 //! grid, `w` the goal box's widths) holds a node, so such an intersection is never missed.
 
 use std::cell::RefCell;
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 use std::rc::Rc;
 
 use hop_dynamics::{Apex, Interval, Real, Vector2};
@@ -127,6 +129,9 @@ pub struct GoalGrid {
     yd: Interval,
     z: Interval,
     n: usize,
+    /// Node coordinates: `yd*` of column `a`, `z*` of row `c` (cell centres).
+    yd_nodes: Vec<Real>,
+    z_nodes: Vec<Real>,
     /// Prefix sums of the feasibility marks, `(n + 1) x (n + 1)`, row `a`, column `c`.
     prefix: Vec<u32>,
     /// The travel times `T(z*)` of the grid's rows, per target surface height (its bits).
@@ -135,12 +140,13 @@ pub struct GoalGrid {
 
 impl GoalGrid {
     /// The grid of `policy` with `n` nodes per axis, its marks certified by cells (see the module
-    /// docs); `None` without a goal box.
+    /// docs): every feasible node is marked, and so are the nodes of small cells near the boundary
+    /// of the feasible set; `None` without a goal box.
     pub fn new(model: &Model, policy: &Policy, n: usize) -> Option<Self> {
         Self::with_marks(model, policy, n, true)
     }
 
-    /// The same grid, every node tested exactly (the reference; equal to [`GoalGrid::new`]).
+    /// The same grid, every node tested exactly: exactly the feasible nodes are marked.
     pub fn exhaustive(model: &Model, policy: &Policy, n: usize) -> Option<Self> {
         Self::with_marks(model, policy, n, false)
     }
@@ -152,6 +158,12 @@ impl GoalGrid {
             yd: b.yd,
             z: b.z,
             n,
+            yd_nodes: (0..n)
+                .map(|a| b.yd.lerp((a as Real + 0.5) / n as Real))
+                .collect(),
+            z_nodes: (0..n)
+                .map(|c| b.z.lerp((c as Real + 0.5) / n as Real))
+                .collect(),
             prefix: Vec::new(),
             times: RefCell::new(Vec::new()),
         };
@@ -189,8 +201,11 @@ impl GoalGrid {
         policy.goal_velocity_contains(model, yd, z)
     }
 
-    /// Marks the nodes of `rect`: whole cells decided by the Lipschitz margin, single nodes exactly.
+    /// Marks the nodes of `rect`: whole cells decided by the Lipschitz margin; a cell of at most
+    /// `LEAF x LEAF` nodes that the margin does not decide is marked whole as possibly feasible
+    /// (the exact test of every node scored comes later, in [`try_node`]).
     fn certify(&self, model: &Model, policy: &Policy, rect: Rect, marks: &mut [bool]) {
+        const LEAF: usize = 4;
         if rect.is_node() {
             marks[rect.a0 * self.n + rect.c0] = self.exact_mark(model, policy, rect.a0, rect.c0);
             return;
@@ -217,7 +232,8 @@ impl GoalGrid {
         } else {
             None
         };
-        match decided {
+        let small = rect.a1 - rect.a0 <= LEAF && rect.c1 - rect.c0 <= LEAF;
+        match decided.or(small.then_some(true)) {
             Some(mark) => {
                 for a in rect.a0..rect.a1 {
                     marks[a * self.n + rect.c0..a * self.n + rect.c1].fill(mark);
@@ -234,11 +250,7 @@ impl GoalGrid {
     /// Node `(a, c)`: the centre of cell `a` in `yd*` and cell `c` in `z*`.
     #[inline]
     fn node(&self, a: usize, c: usize) -> (Real, Real) {
-        let n = self.n as Real;
-        (
-            self.yd.lerp((a as Real + 0.5) / n),
-            self.z.lerp((c as Real + 0.5) / n),
-        )
+        (self.yd_nodes[a], self.z_nodes[c])
     }
 
     /// The hull of the nodes of `rect` in `yd*` and `z*`.
@@ -278,7 +290,19 @@ impl GoalGrid {
             - self.prefix[r.a1 * w + r.c0]
     }
 
-    /// Number of velocity-feasible nodes.
+    /// Whether node `(a, c)` is marked (possibly) velocity-feasible.
+    pub fn is_marked(&self, a: usize, c: usize) -> bool {
+        a < self.n
+            && c < self.n
+            && self.count(Rect {
+                a0: a,
+                a1: a + 1,
+                c0: c,
+                c1: c + 1,
+            }) > 0
+    }
+
+    /// Number of marked nodes.
     pub fn feasible_count(&self) -> usize {
         self.prefix.last().map_or(0, |&c| c as usize)
     }
@@ -533,31 +557,11 @@ fn depth_bound(
     (bound > 0.0).then_some(bound)
 }
 
-/// A rectangle waiting in the branch and bound, ordered by its bound.
+/// A rectangle waiting in the branch and bound, with its bound.
 #[derive(Debug, Clone, Copy)]
 struct Pending {
     bound: Real,
     rect: Rect,
-}
-
-impl PartialEq for Pending {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-impl Eq for Pending {}
-impl PartialOrd for Pending {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Pending {
-    fn cmp(&self, other: &Self) -> Ordering {
-        self.bound.total_cmp(&other.bound).then_with(|| {
-            // Among equal bounds, the lower indices first.
-            (other.rect.a0, other.rect.c0).cmp(&(self.rect.a0, self.rect.c0))
-        })
-    }
 }
 
 /// `(w, index)` beats `best`: deeper, or as deep and earlier in index order.
@@ -593,11 +597,13 @@ pub fn witness(
         work.rejected_closed_form = true;
         return None;
     };
-    let mut heap = BinaryHeap::from([top]);
+    // Depth first, the more promising half first; a rectangle is dropped when its bound is
+    // within the tolerance of the best node found so far.
+    let mut stack = vec![top];
     let mut best: Option<(Witness, usize)> = None;
-    while let Some(Pending { bound, rect }) = heap.pop() {
+    while let Some(Pending { bound, rect }) = stack.pop() {
         if best.is_some_and(|(b, _)| bound <= b.depth + DEPTH_TOLERANCE) {
-            break;
+            continue;
         }
         if rect.is_node() {
             let (yd, z) = grid.node(rect.a0, rect.c0);
@@ -614,11 +620,14 @@ pub fn witness(
             }
             continue;
         }
-        for half in rect.split() {
+        let [first, second] = rect.split().map(|half| {
             work.bounded += 1;
-            if let Some(bound) = rect_bound(grid, &bounds, &times, half) {
-                heap.push(Pending { bound, rect: half });
-            }
+            rect_bound(grid, &bounds, &times, half).map(|bound| Pending { bound, rect: half })
+        });
+        match (first, second) {
+            (Some(x), Some(y)) if x.bound > y.bound => stack.extend([y, x]),
+            (Some(x), Some(y)) => stack.extend([x, y]),
+            (x, y) => stack.extend(x.or(y)),
         }
     }
     let (found, _) = best?;

@@ -1,6 +1,6 @@
 //! The fast construction against the exhaustive reference, and `edges_between`.
 
-use hop_graph::search::GoalGrid;
+use hop_graph::search::{DEPTH_TOLERANCE, GoalGrid};
 use hop_graph::{
     Edge, GraphOptions, build, build_reference, edges_between, reference_edges_between,
 };
@@ -11,7 +11,8 @@ use rand_chacha::ChaCha8Rng;
 use crate::common::*;
 
 /// Compares fast edges with the reference's over the same pairs: the same pairs, and each fast
-/// witness at least as deep as the reference's deepest node up to the search's tolerance (the
+/// witness at least as deep as the reference's deepest node up to the search's tolerance
+/// `DEPTH_TOLERANCE` (the
 /// reference runs without refinement; both are exact: the fast witnesses are checked in
 /// `every_edge_holds_an_exact_witness`, the reference's here).
 fn compare(name: &str, w: &World, fast: &[Edge], reference: &[Edge]) {
@@ -44,7 +45,7 @@ fn compare(name: &str, w: &World, fast: &[Edge], reference: &[Edge]) {
         fast.len()
     );
     assert!(
-        worst <= 1e-6,
+        worst <= DEPTH_TOLERANCE + 1e-12,
         "{name}: a reference node is {worst} deeper than the fast witness"
     );
 }
@@ -104,18 +105,37 @@ fn the_fast_graph_equals_the_reference_on_a_generated_terrain() {
 }
 
 #[test]
-fn certified_velocity_marks_equal_the_exhaustive_ones() {
+fn certified_velocity_marks_hold_every_feasible_node() {
     for (name, w) in [("small", small()), ("e2e", e2e()), ("random", random())] {
-        let mut feasible = 0;
+        let (mut feasible, mut marked) = (0, 0);
         for p in &w.policies {
             for n in [7, 64] {
                 let fast = GoalGrid::new(&w.model, p, n);
                 let exhaustive = GoalGrid::exhaustive(&w.model, p, n);
-                assert_eq!(fast, exhaustive, "{name}: {} on {n} nodes", p.name());
-                feasible += fast.map_or(0, |g| g.feasible_count());
+                let (Some(fast), Some(exhaustive)) = (fast, exhaustive) else {
+                    assert!(p.goal_box().is_none(), "{name}: {} has a box", p.name());
+                    continue;
+                };
+                for a in 0..n {
+                    for c in 0..n {
+                        assert!(
+                            fast.is_marked(a, c) || !exhaustive.is_marked(a, c),
+                            "{name}: {} node ({a}, {c}) of {n} is feasible but not marked",
+                            p.name()
+                        );
+                    }
+                }
+                feasible += exhaustive.feasible_count();
+                marked += fast.feasible_count();
             }
         }
+        println!("{name}: {feasible} feasible nodes, {marked} marked");
         assert!(feasible > 0, "{name}: no feasible node at all");
+        // The certification is worth its name: few infeasible nodes stay marked.
+        assert!(
+            marked * 10 <= feasible * 13,
+            "{name}: {marked} marked, {feasible} feasible"
+        );
     }
 }
 
