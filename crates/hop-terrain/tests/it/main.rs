@@ -5,4 +5,5 @@ mod arcs;
 mod brute;
 mod common;
 mod construction;
+mod generated;
 mod height;
