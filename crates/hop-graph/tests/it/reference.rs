@@ -197,3 +197,49 @@ fn a_graph_over_a_subset_of_policies_keeps_their_edges() {
         .collect();
     assert_eq!(graph.edges(), expected.as_slice());
 }
+
+/// The velocity margin that certifies the marks: `>= 0` exactly where the velocity test holds,
+/// and 1-Lipschitz in the liftoff velocity (on pairs of points sampled in the goal boxes).
+#[test]
+fn the_velocity_margin_has_the_sign_of_the_test_and_is_1_lipschitz() {
+    use hop_dynamics::Vector2;
+    let w = e2e();
+    let g = w.model.gravity();
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let (mut inside, mut outside, mut worst) = (0, 0, 0.0f64);
+    for p in w.policies.iter().step_by(7) {
+        let Some(b) = p.goal_box() else { continue };
+        let velocity = |yd: f64, z: f64| {
+            Vector2::new(yd, (2.0 * g * (z - p.surface_height())).max(0.0).sqrt())
+        };
+        for _ in 0..200 {
+            let (yd, z) = (b.yd.lerp(rng.random()), b.z.lerp(rng.random()));
+            let v = velocity(yd, z);
+            let m = p.goal_velocity_margin(v).unwrap();
+            let feasible = p.goal_velocity_contains(&w.model, yd, z);
+            if b.yd.contains(yd) && z > p.surface_height() {
+                assert_eq!(
+                    m >= 0.0,
+                    feasible,
+                    "{}: margin {m} at ({yd}, {z})",
+                    p.name()
+                );
+            }
+            if feasible {
+                inside += 1
+            } else {
+                outside += 1
+            }
+            let u = velocity(b.yd.lerp(rng.random()), b.z.lerp(rng.random()));
+            let other = p.goal_velocity_margin(u).unwrap();
+            let ratio = (m - other).abs() / (v - u).length().max(1e-12);
+            worst = worst.max(ratio);
+        }
+    }
+    println!("{inside} feasible and {outside} infeasible samples; largest slope {worst:.4}");
+    assert!(inside > 100 && outside > 100);
+    assert!(
+        worst <= 1.0 + 1e-9,
+        "the margin is not 1-Lipschitz: slope {worst}"
+    );
+}
