@@ -32,6 +32,6 @@ mod validate;
 pub use error::{Problem, Result, ScenarioError};
 pub use format::{SIGNIFICANT_DIGITS, sig};
 pub use rules::{Limits, THETA_SLACK, WorkEstimate};
-pub use scenario::{Scenario, load, parse};
+pub use scenario::{Scenario, expand_generator, load, parse};
 pub use schema::LimitsDef;
 pub use validate::MAX_HOPS;

@@ -8,7 +8,7 @@ use hop_terrain::{Surface, Terrain};
 
 use crate::format::rounded;
 use crate::rules::{Limits, WorkEstimate};
-use crate::schema::ScenarioDef;
+use crate::schema::{PieceDef, ScenarioDef};
 use crate::{Problem, Result, ScenarioError, validate};
 
 /// A validated scenario, made of library types.
@@ -57,7 +57,7 @@ pub struct Scenario {
 pub fn load(source_name: &str, text: &str) -> Result<Scenario> {
     let def = parse(source_name, text)?;
     let text = strip_bom(text);
-    match validate::validate(source_name, &def) {
+    match Scenario::from_def(source_name, &def) {
         Ok(mut scenario) => {
             locate_all(text, &mut scenario.notes);
             Ok(scenario)
@@ -86,6 +86,51 @@ fn locate_all(text: &str, problems: &mut [Problem]) {
 /// The text without a leading UTF-8 byte-order mark (editors on Windows write one).
 fn strip_bom(text: &str) -> &str {
     text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
+/// The scenario with its `terrain_generator` (if any) expanded into `terrain` pieces, appended
+/// after the given ones; a bad generator parameter is a problem `terrain_generator.FIELD`.
+pub fn expand_generator(source_name: &str, def: &ScenarioDef) -> Result<ScenarioDef> {
+    let Some(generator) = def.terrain_generator else {
+        return Ok(def.clone());
+    };
+    let g = generator.generator();
+    let invalid = |field: &str, value: String, message: &str| ScenarioError::Invalid {
+        source_name: source_name.to_owned(),
+        problems: vec![Problem::new(
+            format!("terrain_generator.{field}"),
+            value,
+            message,
+        )],
+    };
+    if let Some((field, message)) = g.check() {
+        let value = match field {
+            "length" => g.length,
+            "section" => g.section,
+            "steps" => g.steps,
+            "holes" => g.holes,
+            _ => g.walls,
+        };
+        return Err(invalid(field, rounded(value, 6), message));
+    }
+    let start = def.terrain.last().map_or(0.0, |p| p.span().1);
+    let Some(pieces) = g.pieces(start) else {
+        return Err(invalid("seed", g.seed.to_string(), "the generator failed"));
+    };
+    let mut out = def.clone();
+    out.terrain.extend(pieces.iter().map(|p| match p.surface {
+        Surface::Ground => PieceDef::Ground {
+            start: p.start,
+            end: p.end,
+            height: p.height,
+        },
+        Surface::Hole => PieceDef::Hole {
+            start: p.start,
+            end: p.end,
+            floor: Some(p.height),
+        },
+    }));
+    Ok(out)
 }
 
 /// Parses the text into the raw schema, without validating the values.
@@ -161,6 +206,9 @@ fn lower_first(s: &str) -> String {
 impl Scenario {
     /// Validates an already parsed scenario (see [`parse`]).
     pub fn from_def(source_name: &str, def: &ScenarioDef) -> Result<Scenario> {
+        if def.terrain_generator.is_some() {
+            return validate::validate(source_name, &expand_generator(source_name, def)?);
+        }
         validate::validate(source_name, def)
     }
 

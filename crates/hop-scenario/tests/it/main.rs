@@ -3,6 +3,7 @@
 
 mod fuzz;
 mod gate;
+mod generated;
 mod syntax;
 mod validation;
 
