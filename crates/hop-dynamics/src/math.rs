@@ -8,6 +8,8 @@ pub type Vector2 = glam::DVec2;
 pub type Vector3 = glam::DVec3;
 /// A 2x2 matrix (the velocity block of the stance map).
 pub type Matrix2 = glam::DMat2;
+/// A 3x3 matrix (the Jacobian of an apex map).
+pub type Matrix3 = glam::DMat3;
 
 /// Returns `true` when every argument is finite (neither NaN nor infinite).
 #[inline]

@@ -1,0 +1,30 @@
+//! The Spring-Loaded Inverted Pendulum (SLIP) plant: a point mass `m` on a massless spring leg of
+//! rest length `l0`, the model the planner's "controllable ball" stands in for.
+//!
+//! - [`params`]: stiffness, damping, control limits, the per-hop control `(phi, K_c, K_d)`;
+//! - [`dopri`]: the Dormand-Prince 5(4) integrator and its event location;
+//! - [`stance`]: the stance in polar coordinates around the fixed foot, an explicit mode machine
+//!   (compression, decompression) with located events and named failures;
+//! - [`map`]: the apex map over flat ground at a foothold height (closed-form flights);
+//! - [`deadbeat`]: the SLIP deadbeat (Gauss-Newton on the integrated apex map, within the limits)
+//!   and the ball-to-SLIP correspondences it starts from;
+
+//!
+//! This crate knows no terrain: the stance takes a free-space guard, the map a ground height.
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+
+pub mod deadbeat;
+pub mod dopri;
+pub mod error;
+pub mod map;
+pub mod params;
+pub mod stance;
+
+pub use deadbeat::{DeadbeatOptions, DeadbeatSolution, from_ball, solve};
+pub use error::{Error, Result};
+pub use map::{Hop, HopFailure, SlipTouchdown, apex_map, hop};
+pub use params::{DEFAULT_STIFFNESS, SlipControl, SlipLimits, SlipParams};
+pub use stance::{Polar, Stance, StanceFailure};
