@@ -1,6 +1,7 @@
 //! The controller interface the simulator calls at every apex, and two simple controllers.
 
-use hop_dynamics::{Apex, Control};
+use hop_dynamics::{Apex, Control, Real};
+use hop_slip::SlipControl;
 
 /// A control decision at one apex: the control input `u = (k, theta, dy)` and an optional label.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -9,6 +10,25 @@ pub struct Command {
     pub control: Control,
     /// Opaque label of the policy that chose it (e.g. a policy index); `None` when there is none.
     pub policy: Option<usize>,
+    /// The goal apex `G_s` the control aims at, when a policy chose it.
+    pub goal: Option<Apex>,
+    /// Height `z_v` of the virtual surface the control was computed for (the section's ground
+    /// plus `l0`), when known.
+    pub surface: Option<Real>,
+    /// The SLIP control for a SLIP plant (ignored by the ball).
+    pub slip: Option<SlipCommand>,
+}
+
+/// A SLIP control with how well the gait controller solved for it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlipCommand {
+    /// Touchdown angle and stiffnesses.
+    pub control: SlipControl,
+    /// Deadbeat residual `max |F_slip(X~, u) - G_s|` over `(y, z, yd)` on flat ground (0 for a
+    /// replayed control).
+    pub residual: Real,
+    /// Gauss-Newton iterations of the deadbeat (0 for a replayed control).
+    pub iterations: usize,
 }
 
 impl Command {
@@ -18,6 +38,9 @@ impl Command {
         Self {
             control,
             policy: None,
+            goal: None,
+            surface: None,
+            slip: None,
         }
     }
 
@@ -27,6 +50,24 @@ impl Command {
         Self {
             control,
             policy: Some(policy),
+            goal: None,
+            surface: None,
+            slip: None,
+        }
+    }
+
+    /// A command that only carries a SLIP control (the ball part is the symmetric hop).
+    pub const fn slip(control: SlipControl) -> Self {
+        Self {
+            control: Control::SYMMETRIC,
+            policy: None,
+            goal: None,
+            surface: None,
+            slip: Some(SlipCommand {
+                control,
+                residual: 0.0,
+                iterations: 0,
+            }),
         }
     }
 }

@@ -64,6 +64,15 @@ pub enum Error {
         /// Index of the hop.
         hop: usize,
     },
+    /// A SLIP plant got a command without a SLIP control.
+    #[error("hop {hop}: the SLIP plant needs a SLIP control and the controller gave none")]
+    MissingSlipControl {
+        /// Index of the hop.
+        hop: usize,
+    },
+    /// The SLIP parameters are invalid.
+    #[error("SLIP plant: {0}")]
+    Slip(#[from] hop_slip::Error),
     /// A flight phase would need more integration steps than the simulator allows.
     #[error("a flight phase needs more than {max_steps} integration steps")]
     FlightTooLong {

@@ -17,16 +17,19 @@ mod config;
 mod controller;
 mod error;
 mod flight;
+mod plant;
 mod random;
 mod run;
 mod sim;
+mod slip;
 
 pub use config::{
     ActuationError, Disturbances, MAX_GUST_COMPONENTS, MeasurementNoise, SimConfig, Tolerance, Wind,
 };
-pub use controller::{Command, Controller, FnController, ReplayController};
+pub use controller::{Command, Controller, FnController, ReplayController, SlipCommand};
 pub use error::{Error, Result};
 pub use flight::{MAX_FLIGHT_STEPS, PATH_SAMPLE_INTERVAL};
+pub use plant::Plant;
 pub use random::WindForce;
-pub use run::{ApexRecord, CrashCause, Outcome, Run};
-pub use sim::simulate;
+pub use run::{ApexRecord, CrashCause, Outcome, Run, SlipRecord};
+pub use sim::{simulate, simulate_plant};

@@ -5,6 +5,8 @@ use std::fmt;
 use hop_dynamics::{Apex, Control, Real, Vector2};
 use hop_terrain::ContactKind;
 
+use hop_slip::SlipControl;
+
 use crate::{Command, Error};
 
 /// Why a run crashed.
@@ -28,6 +30,18 @@ pub enum CrashCause {
     NoLiftoff,
     /// The start apex lies below the virtual surface.
     StartInside,
+    /// SLIP: the leg, swung to its touchdown angle at the apex, reaches into the terrain.
+    LegInTerrain,
+    /// SLIP: the leg compressed to its minimum length during stance.
+    LegBottomedOut,
+    /// SLIP: the body fell to the foot's height during stance.
+    FellOver,
+    /// SLIP: the body or the leg met the terrain during stance (a wall next to the foot).
+    StanceBlocked,
+    /// SLIP: the touchdown velocity does not compress the leg.
+    NoCompression,
+    /// SLIP: the stance did not end within its time budget.
+    StanceStalled,
 }
 
 impl CrashCause {
@@ -54,6 +68,14 @@ impl fmt::Display for CrashCause {
             }
             CrashCause::NoLiftoff => f.write_str("the liftoff velocity does not point up"),
             CrashCause::StartInside => f.write_str("started inside the terrain"),
+            CrashCause::LegInTerrain => f.write_str("the leg swung into the terrain at the apex"),
+            CrashCause::LegBottomedOut => f.write_str("the leg bottomed out"),
+            CrashCause::FellOver => f.write_str("the body fell over during stance"),
+            CrashCause::StanceBlocked => {
+                f.write_str("the body or the leg met the terrain during stance")
+            }
+            CrashCause::NoCompression => f.write_str("the touchdown did not compress the leg"),
+            CrashCause::StanceStalled => f.write_str("the stance did not end"),
         }
     }
 }
@@ -139,6 +161,30 @@ pub struct ApexRecord {
     pub touchdown_velocity: Option<Vector2>,
     /// Liftoff velocity `v' = v - (1 + k) (v . n) n` with the applied control.
     pub liftoff_velocity: Option<Vector2>,
+    /// SLIP plant only: the stance of the bounce (for the ball `None`). For a SLIP, `touchdown`
+    /// and `liftoff` above are the *body* positions at those events.
+    pub slip: Option<SlipRecord>,
+}
+
+/// What a SLIP stance did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SlipRecord {
+    /// The SLIP control applied (after actuation error).
+    pub control: SlipControl,
+    /// Foot position `(y_f, h)` on the real ground.
+    pub foot: Vector2,
+    /// Stance duration, s.
+    pub stance_duration: Real,
+    /// Shortest leg length during stance, m.
+    pub min_leg: Real,
+    /// Leg angle at the end of the stance, rad.
+    pub liftoff_angle: Real,
+    /// Leg length at the end of the stance, m.
+    pub liftoff_leg: Real,
+    /// Ground height the gait controller solved for (the policy's section), when known.
+    pub planned_ground: Option<Real>,
+    /// Body positions along the stance arc.
+    pub arc: Vec<Vector2>,
 }
 
 impl ApexRecord {
@@ -155,6 +201,7 @@ impl ApexRecord {
             touchdown_time: None,
             touchdown_velocity: None,
             liftoff_velocity: None,
+            slip: None,
         }
     }
 }

@@ -8,7 +8,9 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::flight::{FlightEnd, FlightState, Integrator, PathRecorder, Surfaces};
 use crate::random::{Stream, WindForce, normal3, stream_rng};
-use crate::{ApexRecord, Controller, CrashCause, Disturbances, Error, Outcome, Run, SimConfig};
+use crate::{
+    ApexRecord, Controller, CrashCause, Disturbances, Error, Outcome, Plant, Run, SimConfig,
+};
 
 /// The measured apex: `X~ = X + (s_y n1, s_z n2, s_yd n3)` with standard normal `n_i`.
 fn measure(apex: &Apex, disturbances: &Disturbances, rng: &mut ChaCha8Rng) -> Apex {
@@ -64,12 +66,42 @@ pub fn simulate(
     disturbances: &Disturbances,
     config: &SimConfig,
 ) -> Run {
+    simulate_plant(
+        params,
+        &Plant::Ball,
+        actual_ground,
+        start,
+        controller,
+        disturbances,
+        config,
+    )
+}
+
+/// Simulates `plant` on the real terrain `actual_ground` from the apex `start` (at `t = 0`).
+///
+/// For [`Plant::Ball`] this is [`simulate`]. For [`Plant::Slip`] the apex loop (goal test,
+/// measurement, controller, hop limit) is the same and the bounce is the SLIP's (see the
+/// `slip` module): the leg swings to the commanded touchdown angle at the apex, the foot's
+/// descent is integrated to its contact with the real terrain, the stance is integrated around
+/// the foot against the real terrain, and the ascent (the leg held at its liftoff geometry) to
+/// the apex.
+pub fn simulate_plant(
+    params: &Params,
+    plant: &Plant,
+    actual_ground: &Terrain,
+    start: Apex,
+    controller: &mut dyn Controller,
+    disturbances: &Disturbances,
+    config: &SimConfig,
+) -> Run {
     let mut run = Run {
         apexes: Vec::new(),
         outcome: Outcome::OutOfHops,
         path: Vec::new(),
     };
-    if let Err(e) = validate(&start, disturbances, config) {
+    if let Err(e) = validate(&start, disturbances, config)
+        .and_then(|()| plant.validate(params).map_err(Error::from))
+    {
         run.outcome = Outcome::Invalid(e);
         return run;
     }
@@ -118,6 +150,37 @@ pub fn simulate(
             break Outcome::NoPolicy;
         };
         record.command = Some(command);
+        if let Plant::Slip(slip) = plant {
+            let bounce = crate::slip::Bounce {
+                params,
+                slip,
+                ground: actual_ground,
+                wind: &wind,
+                time_step: config.time_step,
+                disturbances,
+            };
+            match bounce.run(
+                &apex,
+                apex_time,
+                &command,
+                &mut record,
+                &mut actuation_rng,
+                &mut path,
+                hop,
+            ) {
+                Ok((next, time)) => {
+                    run.apexes.push(record);
+                    apex = next;
+                    apex_time = time;
+                    hop += 1;
+                    continue;
+                }
+                Err(outcome) => {
+                    run.apexes.push(record);
+                    break outcome;
+                }
+            }
+        }
         let applied = actuate(&command.control, disturbances, &mut actuation_rng);
         record.applied = Some(applied);
         if !applied.is_finite() {

@@ -211,6 +211,24 @@ impl Terrain {
         Terrain { all }
     }
 
+    /// The same terrain moved by `(dy, dz)`: a piece `[a, b]` at `h` becomes `[a + dy, b + dy]` at
+    /// `h + dz` (a point `(y, z)` is free in it iff `(y - dy, z - dz)` is free here). The SLIP's
+    /// foot, held at a fixed offset `o` from the body, meets this terrain where the body meets
+    /// `shifted(-o.y, -o.z)`.
+    pub fn shifted(&self, dy: Real, dz: Real) -> Terrain {
+        let all = self
+            .all
+            .iter()
+            .map(|p| Piece {
+                start: p.start + dy,
+                end: p.end + dy,
+                height: p.height + dz,
+                ..*p
+            })
+            .collect();
+        Terrain { all }
+    }
+
     /// The pieces of the map, gaps filled, in order (the off-map regions excluded).
     #[inline]
     pub fn pieces(&self) -> &[Piece] {
@@ -296,6 +314,33 @@ impl Terrain {
             .filter(|p| p.end > lo || (include_lo && p.end == lo))
             .map(|p| p.height)
             .fold(Real::NEG_INFINITY, Real::max)
+    }
+
+    /// The straight segment from `a` to `b` is in free space (the SLIP's leg from foot to body).
+    ///
+    /// Exact: over each piece the segment is linear in `y`, so it is lowest at one end of its
+    /// overlap with the piece (closed: at a boundary both neighbours count, as in
+    /// [`Terrain::height_at`]); every such end must be at or above the piece's height.
+    pub fn segment_is_free(&self, a: Vector2, b: Vector2) -> bool {
+        if !(a.is_finite() && b.is_finite()) {
+            return false;
+        }
+        let (lo, hi) = if a.x <= b.x { (a.x, b.x) } else { (b.x, a.x) };
+        let z_at = |y: Real| {
+            if b.x == a.x {
+                a.y.min(b.y)
+            } else {
+                a.y + (b.y - a.y) * (y - a.x) / (b.x - a.x)
+            }
+        };
+        let first = self.all.partition_point(|p| p.end < lo);
+        self.all[first..]
+            .iter()
+            .take_while(|p| p.start <= hi)
+            .all(|p| {
+                let (s, e) = (p.start.max(lo), p.end.min(hi));
+                z_at(s) >= p.height && z_at(e) >= p.height
+            })
     }
 
     /// The horizontal stretch `[a, b]` at height `z` is in free space (the stance shift's path).

@@ -6,3 +6,4 @@ mod brute;
 mod common;
 mod construction;
 mod height;
+mod segment;
