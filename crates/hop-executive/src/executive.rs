@@ -174,6 +174,9 @@ impl Controller for Executive<'_> {
         decision.map(|d| Command {
             control: d.control,
             policy: Some(d.policy),
+            goal: Some(d.goal),
+            surface: self.policies.get(d.policy).map(Policy::surface_height),
+            slip: None,
         })
     }
 }
@@ -207,9 +210,6 @@ impl Controller for OpenLoop {
             .copied()
             .unwrap_or(Control::SYMMETRIC);
         self.next += 1;
-        Some(Command {
-            control,
-            policy: None,
-        })
+        Some(Command::new(control))
     }
 }

@@ -13,5 +13,7 @@
 )]
 
 mod executive;
+mod slip;
 
 pub use executive::{Decision, DomainIndex, Executive, OpenLoop};
+pub use slip::{SlipGait, SlipOpenLoop};

@@ -13,12 +13,14 @@
 use std::time::{Duration, Instant};
 
 use hop_dynamics::Control;
-use hop_executive::{Decision, Executive, OpenLoop};
+use hop_executive::{Decision, Executive, OpenLoop, SlipGait, SlipOpenLoop};
 use hop_graph::{GraphOptions, PreparesGraph};
 use hop_planner::Plan;
 use hop_regions::{Generated, Model};
 use hop_scenario::Scenario;
-use hop_sim::{Disturbances, Run, simulate};
+use hop_sim::{Disturbances, Plant, Run, simulate, simulate_plant};
+use hop_slip::SlipControl;
+use hop_terrain::Terrain;
 
 /// What can stop a scenario from running.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -127,76 +129,110 @@ impl Prepared {
     pub fn simulate_with(&self, disturbances: &Disturbances) -> Runs {
         let s = &self.scenario;
         let ideal = self.ideal_run();
-        let mut executive = Executive::new(&self.model, &self.generated.policies, &self.plan);
-        let reactive = simulate(
-            &s.params,
-            &s.actual,
-            s.start,
-            &mut executive,
-            disturbances,
-            &s.sim,
-        );
-        let mut open = OpenLoop::new(ideal_controls(&ideal));
-        let open_loop = simulate(
-            &s.params,
-            &s.actual,
-            s.start,
-            &mut open,
-            disturbances,
-            &s.sim,
-        );
+        let (reactive, reactive_decisions) = self.reactive_run(&s.actual, disturbances);
+        let open_loop = self.open_loop_run(&OpenPlan::of(&ideal), disturbances);
         Runs {
             ideal,
             reactive,
-            reactive_decisions: executive.decisions().to_vec(),
+            reactive_decisions,
             open_loop,
         }
     }
 
     /// The reactive controller on the planner's own world: sensed terrain, no disturbance.
     pub fn ideal_run(&self) -> Run {
+        self.reactive_run(&self.scenario.sensed, &Disturbances::default())
+            .0
+    }
+
+    /// The executive (for a SLIP plant wrapped in the SLIP gait controller) on `terrain`.
+    fn reactive_run(
+        &self,
+        terrain: &Terrain,
+        disturbances: &Disturbances,
+    ) -> (Run, Vec<Option<Decision>>) {
         let s = &self.scenario;
-        let mut executive = Executive::new(&self.model, &self.generated.policies, &self.plan);
-        simulate(
-            &s.params,
-            &s.sensed,
-            s.start,
-            &mut executive,
-            &Disturbances::default(),
-            &s.sim,
-        )
+        let executive = Executive::new(&self.model, &self.generated.policies, &self.plan);
+        match s.plant {
+            Plant::Ball => {
+                let mut executive = executive;
+                let run = simulate(
+                    &s.params,
+                    terrain,
+                    s.start,
+                    &mut executive,
+                    disturbances,
+                    &s.sim,
+                );
+                (run, executive.decisions().to_vec())
+            }
+            Plant::Slip(slip) => {
+                let mut gait = SlipGait::new(executive, s.params, slip);
+                let run = simulate_plant(
+                    &s.params,
+                    &s.plant,
+                    terrain,
+                    s.start,
+                    &mut gait,
+                    disturbances,
+                    &s.sim,
+                );
+                (run, gait.inner().decisions().to_vec())
+            }
+        }
+    }
+
+    /// The open-loop replay of `plan` on the actual terrain.
+    fn open_loop_run(&self, plan: &OpenPlan, disturbances: &Disturbances) -> Run {
+        let s = &self.scenario;
+        match &s.plant {
+            Plant::Slip(slip) => {
+                let controls = match plan {
+                    OpenPlan::Slip(c) => c.clone(),
+                    OpenPlan::Ball(_) => Vec::new(),
+                };
+                let mut open = SlipOpenLoop::new(controls, slip);
+                simulate_plant(
+                    &s.params,
+                    &s.plant,
+                    &s.actual,
+                    s.start,
+                    &mut open,
+                    disturbances,
+                    &s.sim,
+                )
+            }
+            Plant::Ball => {
+                let controls = match plan {
+                    OpenPlan::Ball(c) => c.clone(),
+                    OpenPlan::Slip(_) => Vec::new(),
+                };
+                let mut open = OpenLoop::new(controls);
+                simulate(
+                    &s.params,
+                    &s.actual,
+                    s.start,
+                    &mut open,
+                    disturbances,
+                    &s.sim,
+                )
+            }
+        }
     }
 
     /// A Monte Carlo study: the reactive and open-loop runs under the scenario's disturbances with
     /// the seeds `first_seed .. first_seed + count`, each run independent of the others.
     pub fn study(&self, first_seed: u64, count: u64) -> Vec<StudyRun> {
         let s = &self.scenario;
-        let controls = ideal_controls(&self.ideal_run());
+        let plan = OpenPlan::of(&self.ideal_run());
         (first_seed..first_seed.saturating_add(count))
             .map(|seed| {
                 let disturbances = Disturbances {
                     seed,
                     ..s.disturbances.clone()
                 };
-                let mut executive =
-                    Executive::new(&self.model, &self.generated.policies, &self.plan);
-                let reactive = simulate(
-                    &s.params,
-                    &s.actual,
-                    s.start,
-                    &mut executive,
-                    &disturbances,
-                    &s.sim,
-                );
-                let mut open = OpenLoop::new(controls.clone());
-                let open_loop = simulate(
-                    &s.params,
-                    &s.actual,
-                    s.start,
-                    &mut open,
-                    &disturbances,
-                    &s.sim,
-                );
+                let reactive = self.reactive_run(&s.actual, &disturbances).0;
+                let open_loop = self.open_loop_run(&plan, &disturbances);
                 StudyRun {
                     seed,
                     reactive,
@@ -204,6 +240,32 @@ impl Prepared {
                 }
             })
             .collect()
+    }
+}
+
+/// The open-loop plan: the controls the ideal run applied, in order.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OpenPlan {
+    /// Ball controls `(k, theta, dy)`.
+    Ball(Vec<Control>),
+    /// SLIP controls `(phi, K_c, K_d)`.
+    Slip(Vec<SlipControl>),
+}
+
+impl OpenPlan {
+    /// The plan of the ideal run (SLIP controls when its hops were SLIP hops).
+    pub fn of(ideal: &Run) -> Self {
+        if ideal.apexes.iter().any(|a| a.slip.is_some()) {
+            OpenPlan::Slip(
+                ideal
+                    .apexes
+                    .iter()
+                    .filter_map(|a| a.slip.as_ref().map(|r| r.control))
+                    .collect(),
+            )
+        } else {
+            OpenPlan::Ball(ideal_controls(ideal))
+        }
     }
 }
 

@@ -166,6 +166,12 @@ fn crash(outcome: &Outcome) -> Option<TraceCrash> {
         CrashCause::StanceShift => ("stance_shift", None),
         CrashCause::NoLiftoff => ("no_liftoff", None),
         CrashCause::StartInside => ("start_inside", None),
+        CrashCause::LegInTerrain => ("leg_in_terrain", None),
+        CrashCause::LegBottomedOut => ("leg_bottomed_out", None),
+        CrashCause::FellOver => ("fell_over", None),
+        CrashCause::StanceBlocked => ("stance_blocked", None),
+        CrashCause::NoCompression => ("no_compression", None),
+        CrashCause::StanceStalled => ("stance_stalled", None),
     };
     Some(TraceCrash {
         point: vec2(*point),

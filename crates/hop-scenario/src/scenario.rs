@@ -3,7 +3,7 @@
 use hop_dynamics::{Apex, Params, Real};
 use hop_planner::PlannerOptions;
 use hop_regions::GenerationParams;
-use hop_sim::{Disturbances, SimConfig};
+use hop_sim::{Disturbances, Plant, SimConfig};
 use hop_terrain::{Surface, Terrain};
 
 use crate::format::rounded;
@@ -37,6 +37,8 @@ pub struct Scenario {
     pub disturbances: Disturbances,
     /// Weights of the planner's cost function.
     pub planner: PlannerOptions,
+    /// The simulated plant (ball or SLIP).
+    pub plant: Plant,
 }
 
 /// Parses and validates a scenario. `source_name` (usually the file's path) prefixes every

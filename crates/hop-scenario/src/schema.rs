@@ -57,6 +57,62 @@ pub struct ScenarioDef {
     /// Integration step of the simulator, s.
     #[serde(default = "default_time_step")]
     pub time_step: Real,
+    /// The simulated plant: `Ball` (default) or `Slip(...)`.
+    #[serde(default)]
+    pub plant: PlantDef,
+}
+
+/// `plant: Ball` or `plant: Slip(stiffness: .., damping: .., limits: (..), min_leg_fraction: ..)`;
+/// every field of `Slip` defaults on its own (`hop_slip::SlipParams::default()`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(rename = "Plant", deny_unknown_fields)]
+pub enum PlantDef {
+    /// The planner's controllable ball.
+    #[default]
+    Ball,
+    /// A spring-loaded inverted pendulum.
+    Slip {
+        /// Nominal leg stiffness `K`, N/m (the neutral gait's `K_c = K_d`).
+        #[serde(default = "default_slip_stiffness")]
+        stiffness: Real,
+        /// Radial damping, N s/m.
+        #[serde(default)]
+        damping: Real,
+        /// Control limits.
+        #[serde(default)]
+        limits: SlipLimitsDef,
+        /// Shortest leg before it bottoms out, as a fraction of the rest length.
+        #[serde(default = "default_min_leg_fraction")]
+        min_leg_fraction: Real,
+    },
+}
+
+fn default_slip_stiffness() -> Real {
+    hop_slip::SlipParams::default().stiffness
+}
+
+fn default_min_leg_fraction() -> Real {
+    hop_slip::SlipParams::default().min_leg_fraction
+}
+
+/// `limits: (touchdown_angle: (lo, hi), stiffness: (lo, hi))` of a SLIP plant.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "SlipLimits", default, deny_unknown_fields)]
+pub struct SlipLimitsDef {
+    /// Touchdown angle from the vertical, rad.
+    pub touchdown_angle: Range,
+    /// Compression and decompression stiffness, N/m.
+    pub stiffness: Range,
+}
+
+impl Default for SlipLimitsDef {
+    fn default() -> Self {
+        let l = hop_slip::SlipLimits::default();
+        Self {
+            touchdown_angle: (l.touchdown_angle.lo, l.touchdown_angle.hi),
+            stiffness: (l.stiffness.lo, l.stiffness.hi),
+        }
+    }
 }
 
 fn default_max_hops() -> usize {

@@ -5,11 +5,12 @@ use std::f64::consts::FRAC_PI_2;
 use hop_dynamics::{Apex, Interval, Params, Real};
 use hop_planner::PlannerOptions;
 use hop_regions::GenerationParams;
-use hop_sim::{ActuationError, Disturbances, MeasurementNoise, SimConfig, Tolerance, Wind};
+use hop_sim::{ActuationError, Disturbances, MeasurementNoise, Plant, SimConfig, Tolerance, Wind};
+use hop_slip::{SlipLimits, SlipParams};
 use hop_terrain::{HOLE_DEPTH, PieceSpec, Surface, Terrain};
 
 use crate::format::{num, range};
-use crate::schema::{PieceDef, PoliciesDef, Range, ScenarioDef, StateDef};
+use crate::schema::{PieceDef, PlantDef, PoliciesDef, Range, ScenarioDef, StateDef};
 use crate::{Problem, Result, Scenario, ScenarioError};
 
 /// Largest number of gust sinusoids the simulator accepts (mirrors hop-sim's limit).
@@ -149,10 +150,11 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
         );
     }
     c.positive("time_step", def.time_step);
+    let plant = params.as_ref().and_then(|p| plant(&mut c, &def.plant, p));
 
-    match (params, actual, sensed) {
-        (Some(params), Some(actual), Some(sensed)) if c.problems.is_empty() => {
-            Ok(build(def, params, actual, sensed))
+    match (params, actual, sensed, plant) {
+        (Some(params), Some(actual), Some(sensed), Some(plant)) if c.problems.is_empty() => {
+            Ok(build(def, params, actual, sensed, plant))
         }
         _ => Err(ScenarioError::Invalid {
             source_name: source_name.to_owned(),
@@ -165,7 +167,13 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
 pub const MAX_HOPS: usize = 10_000;
 
 /// Assembles the library values of a scenario whose every value was checked.
-fn build(def: &ScenarioDef, params: Params, actual: Terrain, sensed: Terrain) -> Scenario {
+fn build(
+    def: &ScenarioDef,
+    params: Params,
+    actual: Terrain,
+    sensed: Terrain,
+    plant: Plant,
+) -> Scenario {
     let iv = |(lo, hi): Range| Interval::new(lo, hi);
     let p = &def.policies;
     let generation = GenerationParams {
@@ -231,6 +239,53 @@ fn build(def: &ScenarioDef, params: Params, actual: Terrain, sensed: Terrain) ->
         goal,
         sim,
         disturbances,
+        plant,
+    }
+}
+
+/// The plant: `Ball`, or a SLIP whose parameters `hop_slip::SlipParams::validate` accepts (its
+/// field names prefixed with `plant.`).
+fn plant(c: &mut Checker, def: &PlantDef, params: &Params) -> Option<Plant> {
+    let PlantDef::Slip {
+        stiffness,
+        damping,
+        limits,
+        min_leg_fraction,
+    } = *def
+    else {
+        return Some(Plant::Ball);
+    };
+    let angle = c.range("plant.limits.touchdown_angle", limits.touchdown_angle);
+    let k = c.range("plant.limits.stiffness", limits.stiffness);
+    let (angle, k) = (angle?, k?);
+    let slip = SlipParams {
+        stiffness,
+        damping,
+        limits: SlipLimits {
+            touchdown_angle: angle,
+            stiffness: k,
+        },
+        min_leg_fraction,
+    };
+    match slip.validate(params) {
+        Ok(()) => Some(Plant::Slip(slip)),
+        Err(hop_slip::Error::InvalidParameter {
+            field,
+            expected,
+            value,
+        }) => {
+            c.push(format!("plant.{field}"), num(value), expected);
+            None
+        }
+        Err(hop_slip::Error::InvalidRange {
+            field,
+            expected,
+            lo,
+            hi,
+        }) => {
+            c.push(format!("plant.{field}"), range((lo, hi)), expected);
+            None
+        }
     }
 }
 
