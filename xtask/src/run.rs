@@ -102,6 +102,16 @@ fn print_report(p: &Prepared, runs: &Runs) {
         "reactive policy sequence: {}",
         selected_names(&p.generated, &runs.reactive).join(" ")
     );
+    for (label, run) in [("reactive", &runs.reactive), ("open_loop", &runs.open_loop)] {
+        let table = hop_report::slip_hop_table(run, &p.generated.policies);
+        if !table.is_empty() {
+            crate::say!();
+            crate::say!(
+                "SLIP hops of the {label} run (miss: |apex - G_s|; resid: deadbeat on flat ground; outside: foot beyond the section):"
+            );
+            crate::say!("{}", table.trim_end());
+        }
+    }
 }
 
 /// Where a run ended: the crash point, or the last apex.

@@ -13,12 +13,14 @@
 use std::time::{Duration, Instant};
 
 use hop_dynamics::Control;
+use hop_dynamics::Interval;
 use hop_executive::{Decision, Executive, OpenLoop, SlipGait, SlipOpenLoop};
 use hop_graph::{GraphOptions, PreparesGraph};
 use hop_planner::Plan;
-use hop_regions::{Generated, Model};
+use hop_regions::{Generated, GenerationParams, Model};
 use hop_scenario::Scenario;
 use hop_sim::{Disturbances, Plant, Run, simulate, simulate_plant};
+use hop_slip::DerivedLimits;
 use hop_slip::SlipControl;
 use hop_terrain::Terrain;
 
@@ -52,8 +54,10 @@ pub struct Timings {
 /// The offline part: policies, graph and plan for a scenario.
 #[derive(Debug, Clone)]
 pub struct Prepared {
-    /// The scenario.
+    /// The scenario (for a SLIP with derived limits, its generation parameters carry them).
     pub scenario: Scenario,
+    /// The policy limits derived from the SLIP, when they replaced the ball's.
+    pub slip_limits: Option<DerivedLimits>,
     /// The planner's model (sensed terrain).
     pub model: Model,
     /// The policies.
@@ -87,6 +91,16 @@ pub fn prepare(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Prepared> {
     let mut timings = Timings::default();
+    let mut scenario = scenario;
+    let slip_limits = match scenario.plant {
+        Plant::Slip(slip) if scenario.slip_policy_limits => {
+            let (generation, limits) =
+                slip_generation(&scenario.params, &slip, &scenario.generation);
+            scenario.generation = generation;
+            Some(limits)
+        }
+        _ => None,
+    };
     let model = Model::new(scenario.params, &scenario.sensed);
     let t = Instant::now();
     let generated = hop_regions::generate(&model, &scenario.generation)?;
@@ -108,6 +122,7 @@ pub fn prepare(
     tracing::info!(instances = plan.len(), "planned");
     Ok(Prepared {
         scenario,
+        slip_limits,
         model,
         generated,
         graph,
@@ -267,6 +282,43 @@ impl OpenPlan {
             OpenPlan::Ball(ideal_controls(ideal))
         }
     }
+}
+
+/// The generation parameters with the control limits `U` cut to what the SLIP reaches
+/// (`hop_slip::reach`): the table samples six apex heights over `apex_height` and five forward
+/// speeds from `stop_speed` to the top of `forward_speed`, and the slow speeds `0`, `stop/2`,
+/// `stop` for the stopping shift. The stance-shift ranges are then widened to one section length
+/// (see the comment inside): the returned [`DerivedLimits`] are the SLIP's own, the returned
+/// parameters what the policies use.
+pub fn slip_generation(
+    params: &hop_dynamics::Params,
+    slip: &hop_slip::SlipParams,
+    g: &GenerationParams,
+) -> (GenerationParams, DerivedLimits) {
+    let heights: Vec<_> = (0..6).map(|i| g.apex_height.lerp(i as f64 / 5.0)).collect();
+    let fast = Interval::new(
+        g.stop_speed.max(g.forward_speed.lo),
+        g.forward_speed.hi.max(g.stop_speed),
+    );
+    let speeds: Vec<_> = (0..5).map(|i| fast.lerp(i as f64 / 4.0)).collect();
+    let slow = [0.0, 0.5 * g.stop_speed, g.stop_speed];
+    let moving = hop_slip::reach_table(params, slip, &heights, &speeds);
+    let slow = hop_slip::reach_table(params, slip, &heights, &slow);
+    let limits = hop_slip::derived_limits(&moving, &slow, g.k, g.theta, g.exit_shift, g.stop_shift);
+    // A goal of G_f must be reached from *every* touchdown of a section, so the stance-shift range
+    // must be at least a section long or G_f is empty: widen the SLIP's (a few cm) to that.
+    let l = g.section_length;
+    let exit = limits.exit_shift;
+    let exit_shift = Interval::new(exit.lo, exit.hi.max(exit.lo + l));
+    let half = limits.stop_shift.hi.max(0.5 * l);
+    let generation = GenerationParams {
+        k: limits.k,
+        theta: limits.theta,
+        exit_shift,
+        stop_shift: Interval::new(-half, half),
+        ..g.clone()
+    };
+    (generation, limits)
 }
 
 /// One seed of a study.

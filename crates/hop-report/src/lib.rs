@@ -21,6 +21,7 @@
 mod error;
 pub mod figure;
 pub mod raster;
+mod slip;
 mod table;
 mod trace;
 
@@ -29,6 +30,7 @@ pub use figure::{
     Coverage, CrossSection, RunFigure, SliceCoverage, Trajectory, coverage_figures,
     cross_sections_for_run, run_figure,
 };
+pub use slip::{SlipHopRow, slip_hop_rows, slip_hop_table};
 pub use table::{BoxRow, PolicyRow, SectionRow, policy_rows, policy_summary, policy_table};
 pub use trace::{
     InstanceInfo, TRACE_VERSION, Trace, TraceApex, TraceCrash, TraceInput, TracePolicy, TraceRun,

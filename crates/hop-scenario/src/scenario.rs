@@ -39,6 +39,9 @@ pub struct Scenario {
     pub planner: PlannerOptions,
     /// The simulated plant (ball or SLIP).
     pub plant: Plant,
+    /// For a SLIP plant: derive the policies' control limits from what the SLIP reaches
+    /// (`hop_pipeline::slip_generation`) instead of using `generation`'s (default `false`).
+    pub slip_policy_limits: bool,
 }
 
 /// Parses and validates a scenario. `source_name` (usually the file's path) prefixes every

@@ -84,7 +84,23 @@ pub enum PlantDef {
         /// Shortest leg before it bottoms out, as a fraction of the rest length.
         #[serde(default = "default_min_leg_fraction")]
         min_leg_fraction: Real,
+        /// `Ball` (default): the `policies` section's limits, as for the ball; `Derived`: the
+        /// policies' limits `U` cut to what the SLIP reaches (`docs/slip.md`: with the default
+        /// terrain this empties too many goal sets to plan).
+        #[serde(default)]
+        policy_limits: PolicyLimitsDef,
     },
+}
+
+/// Where a SLIP plant's policy limits come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename = "PolicyLimits")]
+pub enum PolicyLimitsDef {
+    /// The ball's (the `policies` section).
+    #[default]
+    Ball,
+    /// Derived from the SLIP's reachable stance travel and energy changes.
+    Derived,
 }
 
 fn default_slip_stiffness() -> Real {

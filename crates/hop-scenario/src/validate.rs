@@ -10,7 +10,9 @@ use hop_slip::{SlipLimits, SlipParams};
 use hop_terrain::{HOLE_DEPTH, PieceSpec, Surface, Terrain};
 
 use crate::format::{num, range};
-use crate::schema::{PieceDef, PlantDef, PoliciesDef, Range, ScenarioDef, StateDef};
+use crate::schema::{
+    PieceDef, PlantDef, PoliciesDef, PolicyLimitsDef, Range, ScenarioDef, StateDef,
+};
 use crate::{Problem, Result, Scenario, ScenarioError};
 
 /// Largest number of gust sinusoids the simulator accepts (mirrors hop-sim's limit).
@@ -240,6 +242,13 @@ fn build(
         sim,
         disturbances,
         plant,
+        slip_policy_limits: matches!(
+            def.plant,
+            PlantDef::Slip {
+                policy_limits: PolicyLimitsDef::Derived,
+                ..
+            }
+        ),
     }
 }
 
@@ -251,6 +260,7 @@ fn plant(c: &mut Checker, def: &PlantDef, params: &Params) -> Option<Plant> {
         damping,
         limits,
         min_leg_fraction,
+        ..
     } = *def
     else {
         return Some(Plant::Ball);

@@ -8,6 +8,7 @@
 //! - [`map`]: the apex map over flat ground at a foothold height (closed-form flights);
 //! - [`deadbeat`]: the SLIP deadbeat (Gauss-Newton on the integrated apex map, within the limits)
 //!   and the ball-to-SLIP correspondences it starts from;
+//! - [`reach`]: the ball's equivalent of a SLIP hop and the policy limits derived from it.
 
 //!
 //! This crate knows no terrain: the stance takes a free-space guard, the map a ground height.
@@ -21,10 +22,12 @@ pub mod dopri;
 pub mod error;
 pub mod map;
 pub mod params;
+pub mod reach;
 pub mod stance;
 
 pub use deadbeat::{DeadbeatOptions, DeadbeatSolution, from_ball, solve};
 pub use error::{Error, Result};
 pub use map::{Hop, HopFailure, SlipTouchdown, apex_map, hop};
 pub use params::{DEFAULT_STIFFNESS, SlipControl, SlipLimits, SlipParams};
+pub use reach::{DerivedLimits, ReachRow, derived_limits, reach_row, reach_table};
 pub use stance::{Polar, Stance, StanceFailure};
