@@ -26,6 +26,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "hop-planner",
         "-p",
         "hop-executive",
+        "-p",
+        "hop-slip",
     ]);
     if !args.criterion.is_empty() {
         cmd.arg("--").args(&args.criterion);

@@ -11,6 +11,7 @@ mod coverage;
 mod output;
 mod policies;
 mod run;
+mod slip_deadbeat;
 mod study;
 
 /// Reactive footstep planning for a planar spring-mass hopper.
@@ -35,6 +36,8 @@ enum Cmd {
     Study(study::Args),
     /// Run the criterion benchmarks.
     Bench(bench::Args),
+    /// Measure the SLIP deadbeat over sampled goal points (ball and SLIP-derived limits).
+    SlipDeadbeat(slip_deadbeat::Args),
 }
 
 fn main() -> ExitCode {
@@ -52,6 +55,7 @@ fn main() -> ExitCode {
         Cmd::Run(args) => run::run(&args),
         Cmd::Study(args) => study::run(&args),
         Cmd::Bench(args) => bench::run(&args),
+        Cmd::SlipDeadbeat(args) => slip_deadbeat::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,7 +5,7 @@ use std::path::Path;
 use anyhow::Context;
 use hop_pipeline::{Prepared, Runs};
 use hop_report::{
-    InstanceInfo, RunFigure, TraceInput, Trajectory, cross_sections_for_run, run_figure, trace_json,
+    InstanceInfo, RunFigure, TraceInput, Trajectory, cross_sections_for_run, trace_json,
 };
 use hop_sim::{Outcome, Run};
 
@@ -63,7 +63,12 @@ pub fn write_run_outputs(
         start: s.start,
         goal: s.goal,
     };
-    write_file(figure, &run_figure(&fig)?, "figure")?;
+    let legs = hop_report::slip_legs(&runs.reactive);
+    write_file(
+        figure,
+        &hop_report::run_figure_with_legs(&fig, &legs)?,
+        "figure",
+    )?;
     if let Some(trace) = trace {
         let instances: Vec<Option<InstanceInfo>> = p
             .plan

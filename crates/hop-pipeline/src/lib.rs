@@ -287,7 +287,7 @@ impl OpenPlan {
 /// The generation parameters with the control limits `U` cut to what the SLIP reaches
 /// (`hop_slip::reach`): the table samples six apex heights over `apex_height` and five forward
 /// speeds from `stop_speed` to the top of `forward_speed`, and the slow speeds `0`, `stop/2`,
-/// `stop` for the stopping shift. The stance-shift ranges are then widened to one section length
+/// `stop` for the stopping shift. The stance-shift ranges are then widened to two section lengths
 /// (see the comment inside): the returned [`DerivedLimits`] are the SLIP's own, the returned
 /// parameters what the policies use.
 pub fn slip_generation(
@@ -305,12 +305,13 @@ pub fn slip_generation(
     let moving = hop_slip::reach_table(params, slip, &heights, &speeds);
     let slow = hop_slip::reach_table(params, slip, &heights, &slow);
     let limits = hop_slip::derived_limits(&moving, &slow, g.k, g.theta, g.exit_shift, g.stop_shift);
-    // A goal of G_f must be reached from *every* touchdown of a section, so the stance-shift range
-    // must be at least a section long or G_f is empty: widen the SLIP's (a few cm) to that.
+    // A goal of G_f must be reached from *every* touchdown of a section, so the stance-shift
+    // range must be longer than a section or G_f is empty (one section long: a single liftoff
+    // point). The SLIP's is a few cm: widen it to two sections, as the ball's defaults are.
     let l = g.section_length;
     let exit = limits.exit_shift;
-    let exit_shift = Interval::new(exit.lo, exit.hi.max(exit.lo + l));
-    let half = limits.stop_shift.hi.max(0.5 * l);
+    let exit_shift = Interval::new(exit.lo, exit.hi.max(exit.lo + 2.0 * l));
+    let half = limits.stop_shift.hi.max(l);
     let generation = GenerationParams {
         k: limits.k,
         theta: limits.theta,

@@ -28,11 +28,11 @@ mod trace;
 pub use error::{Error, Result};
 pub use figure::{
     Coverage, CrossSection, RunFigure, SliceCoverage, Trajectory, coverage_figures,
-    cross_sections_for_run, run_figure,
+    cross_sections_for_run, run_figure, run_figure_with_legs, slip_legs,
 };
 pub use slip::{SlipHopRow, slip_hop_rows, slip_hop_table};
 pub use table::{BoxRow, PolicyRow, SectionRow, policy_rows, policy_summary, policy_table};
 pub use trace::{
     InstanceInfo, TRACE_VERSION, Trace, TraceApex, TraceCrash, TraceInput, TracePolicy, TraceRun,
-    trace, trace_json,
+    TraceSlip, trace, trace_json,
 };

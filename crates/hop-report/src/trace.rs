@@ -42,6 +42,9 @@ pub struct Trace {
     pub version: u32,
     /// Scenario name.
     pub scenario: String,
+    /// The plant of the runs: `ball` or `slip` (absent in older traces: `ball`).
+    #[serde(default = "ball_plant")]
+    pub plant: String,
     /// Every policy.
     pub policies: Vec<TracePolicy>,
     /// Every run.
@@ -99,7 +102,8 @@ pub struct TraceCrash {
     /// Human-readable cause.
     pub cause: String,
     /// Machine-readable cause: `wall`, `hole`, `off_map`, `stance_shift`, `no_liftoff`,
-    /// `start_inside`.
+    /// `start_inside`, and for a SLIP `leg_in_terrain`, `leg_bottomed_out`, `fell_over`,
+    /// `stance_blocked`, `no_compression`, `stance_stalled`.
     pub kind: String,
     /// Piece index for `wall` and `hole`, else `null`.
     pub piece: Option<usize>,
@@ -124,6 +128,31 @@ pub struct TraceApex {
     pub touchdown: Option<[Num; 2]>,
     /// Liftoff point `[y, z]` of the following bounce; `null` when none.
     pub liftoff: Option<[Num; 2]>,
+    /// SLIP plant only (`null` for the ball and at the final apex; absent in older traces): the
+    /// stance of the following bounce.
+    #[serde(default)]
+    pub slip: Option<TraceSlip>,
+}
+
+/// The SLIP stance of one bounce (for a SLIP, `touchdown` and `liftoff` are body positions).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TraceSlip {
+    /// Applied `[touchdown angle (rad), K_c (N/m), K_d (N/m)]`.
+    pub control: [Num; 3],
+    /// Foot position `[y, z]` on the real ground.
+    pub foot: [Num; 2],
+    /// Stance duration, s.
+    pub stance_duration: Num,
+    /// Shortest leg during stance, m.
+    pub min_leg: Num,
+    /// Leg angle at the end of the stance, rad.
+    pub liftoff_angle: Num,
+    /// Deadbeat residual of the gait controller (flat ground), `null` for a replayed control.
+    pub residual: Num,
+    /// Deadbeat iterations, `null` for a replayed control.
+    pub iterations: Option<usize>,
+    /// Ground height the gait controller solved for, `null` when unknown.
+    pub planned_ground: Num,
 }
 
 /// One run of the trace.
@@ -224,6 +253,23 @@ impl TraceRun {
                 commanded: r.command.as_ref().map(|c| control3(&c.control)),
                 touchdown: r.touchdown.map(vec2),
                 liftoff: r.liftoff.map(vec2),
+                slip: r.slip.as_ref().map(|s| {
+                    let solve = r.command.and_then(|c| c.slip).filter(|c| c.iterations > 0);
+                    TraceSlip {
+                        control: [
+                            num(s.control.touchdown_angle),
+                            num(s.control.compression),
+                            num(s.control.decompression),
+                        ],
+                        foot: vec2(s.foot),
+                        stance_duration: num(s.stance_duration),
+                        min_leg: num(s.min_leg),
+                        liftoff_angle: num(s.liftoff_angle),
+                        residual: solve.and_then(|c| num(c.residual)),
+                        iterations: solve.map(|c| c.iterations),
+                        planned_ground: s.planned_ground.and_then(num),
+                    }
+                }),
             })
             .collect();
         Self {
@@ -235,6 +281,10 @@ impl TraceRun {
             apexes,
         }
     }
+}
+
+fn ball_plant() -> String {
+    "ball".to_string()
 }
 
 /// The typed trace of `input`.
@@ -252,9 +302,14 @@ pub fn trace(input: &TraceInput<'_>) -> Trace {
         .iter()
         .map(|(controller, run)| TraceRun::new(controller, run))
         .collect();
+    let slip = input
+        .runs
+        .iter()
+        .any(|(_, r)| r.apexes.iter().any(|a| a.slip.is_some()));
     Trace {
         version: TRACE_VERSION,
         scenario: input.scenario.to_string(),
+        plant: if slip { "slip" } else { "ball" }.to_string(),
         policies,
         runs,
     }

@@ -141,3 +141,30 @@ fn robust_scenario_reactive_survives_every_seed_open_loop_none() {
         runs[1].reactive.apexes[1].state
     );
 }
+
+#[test]
+fn slip_scenarios_reach_the_goal_and_disturbed_open_loop_crashes() {
+    let (_, runs) = scenario("fig7-slip");
+    assert_eq!(
+        runs.reactive.outcome,
+        Outcome::ReachedGoal,
+        "fig7-slip reactive"
+    );
+    assert!(
+        runs.reactive
+            .apexes
+            .iter()
+            .all(|a| a.command.is_none() || a.slip.is_some())
+    );
+    let (_, runs) = scenario("fig8-slip");
+    assert_eq!(
+        runs.reactive.outcome,
+        Outcome::ReachedGoal,
+        "fig8-slip reactive"
+    );
+    assert!(
+        matches!(runs.open_loop.outcome, Outcome::Crashed { .. }),
+        "fig8-slip open loop {}",
+        runs.open_loop.outcome
+    );
+}

@@ -8,4 +8,7 @@ mod run;
 pub use coverage::{
     COVERAGE_COLUMNS, COVERAGE_ROWS, Coverage, MAX_SPEEDS, SliceCoverage, coverage_figures,
 };
-pub use run::{CrossSection, RunFigure, Trajectory, cross_sections_for_run, run_figure};
+pub use run::{
+    CrossSection, RunFigure, Trajectory, cross_sections_for_run, run_figure, run_figure_with_legs,
+    slip_legs,
+};

@@ -147,6 +147,25 @@ fn view_of(fig: &RunFigure<'_>, l0: Real) -> View {
 /// translucent), the trajectories, the start and goal markers and the crash crosses. The legend
 /// stands in a panel on the right. Axes are in metres with equal scales where the height allows.
 pub fn run_figure(fig: &RunFigure<'_>) -> Result<String> {
+    run_figure_with_legs(fig, &[])
+}
+
+/// The SLIP's leg at every touchdown and liftoff of `run`, as `[foot, body]` segments (empty for
+/// a ball run). The stance arcs themselves are part of the run's path.
+pub fn slip_legs(run: &Run) -> Vec<[Vector2; 2]> {
+    run.apexes
+        .iter()
+        .filter_map(|r| r.slip.as_ref().map(|s| (r, s)))
+        .flat_map(|(r, s)| {
+            let touchdown = r.touchdown.map(|b| [s.foot, b]);
+            let liftoff = r.liftoff.map(|b| [s.foot, b]);
+            touchdown.into_iter().chain(liftoff)
+        })
+        .collect()
+}
+
+/// [`run_figure`] with the SLIP's legs drawn (thin black, foot dotted): see [`slip_legs`].
+pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Result<String> {
     ensure_fonts()?;
     let l0 = fig.leg_length;
     if !(l0.is_finite() && l0 >= 0.0) {
@@ -290,6 +309,33 @@ pub fn run_figure(fig: &RunFigure<'_>) -> Result<String> {
             format!("goal (ẏ = {:.2} m/s)", fig.goal.yd),
             Glyph::Triangle(goal_colour),
         ));
+        if !legs.is_empty() {
+            let leg_colour = RGBColor(30, 30, 30);
+            for [foot, body] in legs {
+                let points = [(foot.x, foot.y), (body.x, body.y)];
+                for piece in view.clip_polyline(&points) {
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            piece,
+                            leg_colour.stroke_width(1),
+                        )))
+                        .map_err(Error::draw)?;
+                }
+                if view.contains(foot.x, foot.y) {
+                    chart
+                        .draw_series(std::iter::once(Circle::new(
+                            (foot.x, foot.y),
+                            3,
+                            leg_colour.filled(),
+                        )))
+                        .map_err(Error::draw)?;
+                }
+            }
+            entries.push((
+                "SLIP leg at touchdown and liftoff (dot: foot)".into(),
+                Glyph::Line(leg_colour, 1),
+            ));
+        }
         let crashes: Vec<(Real, Real)> = fig
             .trajectories
             .iter()

@@ -181,6 +181,7 @@ fn non_finite_numbers_become_null() {
         touchdown_time: None,
         touchdown_velocity: None,
         liftoff_velocity: None,
+        slip: None,
     };
     let run = Run {
         apexes: vec![record],

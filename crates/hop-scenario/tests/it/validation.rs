@@ -359,3 +359,42 @@ fn planner_weights_default_individually() {
 fn absurd_hop_limit() {
     assert_snapshot!(problems(&[("max_hops", "1000000000")]));
 }
+
+// --- Plant ---------------------------------------------------------------------------------------
+
+#[test]
+fn bad_slip_parameters_name_their_field() {
+    for (plant, field) in [
+        ("Slip(stiffness: -5.0)", "plant.stiffness"),
+        ("Slip(stiffness: 50000.0)", "plant.limits.stiffness"),
+        ("Slip(damping: 200.0)", "plant.damping"),
+        (
+            "Slip(limits: (touchdown_angle: (0.1, 0.5)))",
+            "plant.limits.touchdown_angle",
+        ),
+        (
+            "Slip(limits: (stiffness: (3000.0, 1000.0)))",
+            "plant.limits.stiffness",
+        ),
+        ("Slip(min_leg_fraction: 1.5)", "plant.min_leg_fraction"),
+    ] {
+        let text = problems(&[("plant", plant)]);
+        assert!(
+            text.lines().any(|l| l.contains(&format!(": {field} = "))),
+            "{plant}: no problem names {field}:\n{text}"
+        );
+    }
+}
+
+#[test]
+fn slip_plant_defaults_load() {
+    let scenario = load_with(&[("plant", "Slip()")]);
+    assert_eq!(
+        scenario.plant,
+        hop_sim::Plant::Slip(hop_slip::SlipParams::default())
+    );
+    assert!(!scenario.slip_policy_limits);
+    let derived = load_with(&[("plant", "Slip(policy_limits: Derived)")]);
+    assert!(derived.slip_policy_limits);
+    assert_eq!(load_with(&[]).plant, hop_sim::Plant::Ball);
+}
