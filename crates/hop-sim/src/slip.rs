@@ -96,7 +96,7 @@ impl Bounce<'_> {
         };
         let u = self.actuate(&slip_command.control, actuation_rng);
         record.applied = Some(command.control);
-        if !u.is_finite() || !(u.compression > 0.0 && u.decompression > 0.0) {
+        if !(u.is_finite() && u.compression > 0.0 && u.decompression > 0.0) {
             return Err(Outcome::Invalid(Error::NonFiniteControl {
                 hop,
                 control: command.control,

@@ -37,7 +37,7 @@ fn segment_is_free_matches_sampling() {
             let b = a + Vector2::new(rng.range(-0.5, 0.5), rng.range(0.0, 0.6));
             let exact = t.segment_is_free(a, b);
             // Sampling can only miss a blocked sliver, never invent one.
-            assert!(!(exact && !sampled_free(&t, a, b)), "{a} {b}");
+            assert!(!exact || sampled_free(&t, a, b), "{a} {b}");
             if !exact {
                 blocked += 1;
                 assert!(
