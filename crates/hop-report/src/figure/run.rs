@@ -332,7 +332,7 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
                 }
             }
             entries.push((
-                "SLIP leg at touchdown and liftoff (dot: foot)".into(),
+                "SLIP leg at touchdown, liftoff".into(),
                 Glyph::Line(leg_colour, 1),
             ));
         }
