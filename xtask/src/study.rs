@@ -64,6 +64,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     for r in runs.iter().filter(|r| !r.reactive.outcome.is_success()) {
         crate::say!("  seed {}: reactive {}", r.seed, r.reactive.outcome);
     }
+    slip_summary(&prepared.generated.policies, &runs);
     let s = &prepared.scenario;
     let shown = &runs[..runs.len().min(20)];
     let mut trajectories = Vec::new();
@@ -102,4 +103,40 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .unwrap_or_else(|| PathBuf::from(format!("out/{}-study.svg", s.name)));
     write_file(&path, &run_figure(&figure)?, "figure")?;
     Ok(())
+}
+
+/// For a SLIP plant: over every reactive hop of the study, the deadbeat residual, the miss of the
+/// goal point, and where the foot landed against the chosen policy's section.
+fn slip_summary(policies: &[hop_regions::Policy], runs: &[hop_pipeline::StudyRun]) {
+    let rows: Vec<_> = runs
+        .iter()
+        .flat_map(|r| hop_report::slip_hop_rows(&r.reactive, policies))
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    let quantiles = |mut v: Vec<f64>| -> String {
+        if v.is_empty() {
+            return "-".to_string();
+        }
+        v.sort_by(f64::total_cmp);
+        let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
+        format!("p50 {:.3}, p90 {:.3}, max {:.3}", q(0.5), q(0.9), q(1.0))
+    };
+    let landed: Vec<_> = rows.iter().filter_map(|r| r.outside_section).collect();
+    let outside = landed.iter().filter(|&&d| d > 0.0).count();
+    let ahead: Vec<f64> = rows.iter().filter_map(|r| r.foot_ahead).collect();
+    crate::say!(
+        "SLIP reactive hops: {}; deadbeat residual {}; miss of G_s {}",
+        rows.len(),
+        quantiles(rows.iter().filter_map(|r| r.residual).collect()),
+        quantiles(rows.iter().filter_map(|r| r.miss).collect()),
+    );
+    crate::say!(
+        "  foot outside the policy's section on {} of {} touchdowns (by {}); foot ahead of the body {}",
+        outside,
+        landed.len(),
+        quantiles(landed.iter().copied().filter(|&d| d > 0.0).collect()),
+        quantiles(ahead.iter().map(|a| a.abs()).collect()),
+    );
 }
