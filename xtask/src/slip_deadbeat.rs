@@ -34,6 +34,9 @@ pub struct Args {
     /// A solve counts as solved when its residual is at most this (m, m, m/s).
     #[arg(long, default_value_t = 1e-6)]
     tolerance: f64,
+    /// Write the residual distributions (SVG) here; default `out/<scenario>-deadbeat.svg`.
+    #[arg(long, value_name = "OUT.svg")]
+    figure: Option<PathBuf>,
 }
 
 /// The measurements of one setting.
@@ -166,8 +169,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "skipped",
         "us/solve"
     );
+    let mut all = Vec::new();
     for (label, generation) in [("ball", &ball), ("slip-derived", &derived)] {
         let m = measure(&scenario, &slip, generation, args)?;
+        all.push((label, m.residuals.clone()));
         let mut sorted = m.residuals.clone();
         sorted.sort_by(f64::total_cmp);
         let n = sorted.len();
@@ -216,5 +221,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         crate::say!("{line}");
     }
+    let series: Vec<(&str, &[f64])> = all.iter().map(|(l, v)| (*l, v.as_slice())).collect();
+    let title = format!(
+        "{}: SLIP deadbeat residuals, policy limits U of the ball and SLIP-derived",
+        scenario.name
+    );
+    let path = args
+        .figure
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("out/{}-deadbeat.svg", scenario.name)));
+    crate::output::write_file(
+        &path,
+        &hop_report::residual_figure(&title, &series, args.tolerance)?,
+        "figure",
+    )?;
     Ok(())
 }

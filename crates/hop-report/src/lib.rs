@@ -28,7 +28,7 @@ mod trace;
 pub use error::{Error, Result};
 pub use figure::{
     Coverage, CrossSection, RunFigure, SliceCoverage, Trajectory, coverage_figures,
-    cross_sections_for_run, run_figure, run_figure_with_legs, slip_legs,
+    cross_sections_for_run, residual_figure, run_figure, run_figure_with_legs, slip_legs,
 };
 pub use slip::{SlipHopRow, slip_hop_rows, slip_hop_table};
 pub use table::{BoxRow, PolicyRow, SectionRow, policy_rows, policy_summary, policy_table};

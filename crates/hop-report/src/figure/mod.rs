@@ -3,11 +3,13 @@
 
 mod common;
 mod coverage;
+mod residual;
 mod run;
 
 pub use coverage::{
     COVERAGE_COLUMNS, COVERAGE_ROWS, Coverage, MAX_SPEEDS, SliceCoverage, coverage_figures,
 };
+pub use residual::residual_figure;
 pub use run::{
     CrossSection, RunFigure, Trajectory, cross_sections_for_run, run_figure, run_figure_with_legs,
     slip_legs,

@@ -3,5 +3,6 @@
 mod common;
 mod figures;
 mod raster;
+mod slip;
 mod table;
 mod trace;
