@@ -3,6 +3,7 @@
 //! end-to-end run on the e2e terrain.
 
 mod common;
+mod slip;
 
 use common::*;
 use hop_dynamics::{Apex, return_map};
