@@ -293,6 +293,8 @@ fn criterion(extra: &[String]) -> anyhow::Result<()> {
         "hop-planner",
         "-p",
         "hop-executive",
+        "-p",
+        "hop-slip",
     ]);
     if !extra.is_empty() {
         cmd.arg("--").args(extra);

@@ -13,12 +13,16 @@
 use std::time::{Duration, Instant};
 
 use hop_dynamics::Control;
-use hop_executive::{Decision, Executive, OpenLoop};
+use hop_dynamics::Interval;
+use hop_executive::{Decision, Executive, OpenLoop, SlipGait, SlipOpenLoop};
 use hop_graph::{GraphOptions, PreparesGraph};
 use hop_planner::Plan;
-use hop_regions::{Generated, Model};
+use hop_regions::{Generated, GenerationParams, Model};
 use hop_scenario::Scenario;
-use hop_sim::{Disturbances, Run, simulate};
+use hop_sim::{Disturbances, Plant, Run, simulate, simulate_plant};
+use hop_slip::DerivedLimits;
+use hop_slip::SlipControl;
+use hop_terrain::Terrain;
 
 /// What can stop a scenario from running. Each variant prints its cause once, in its own
 /// message, and has no separate `source` (so that `{:#}` chains do not print it twice).
@@ -63,8 +67,10 @@ pub struct Timings {
 /// The offline part: policies, graph and plan for a scenario.
 #[derive(Debug, Clone)]
 pub struct Prepared {
-    /// The scenario.
+    /// The scenario (for a SLIP with derived limits, its generation parameters carry them).
     pub scenario: Scenario,
+    /// The policy limits derived from the SLIP, when they replaced the ball's.
+    pub slip_limits: Option<DerivedLimits>,
     /// The planner's model (sensed terrain).
     pub model: Model,
     /// The policies.
@@ -98,6 +104,16 @@ pub fn prepare(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Prepared> {
     let mut timings = Timings::default();
+    let mut scenario = scenario;
+    let slip_limits = match scenario.plant {
+        Plant::Slip(slip) if scenario.slip_policy_limits => {
+            let (generation, limits) =
+                slip_generation(&scenario.params, &slip, &scenario.generation);
+            scenario.generation = generation;
+            Some(limits)
+        }
+        _ => None,
+    };
     let model = Model::new(scenario.params, &scenario.sensed);
     let t = Instant::now();
     let generated = hop_regions::generate(&model, &scenario.generation)?;
@@ -119,6 +135,7 @@ pub fn prepare(
     tracing::info!(instances = plan.len(), "planned");
     Ok(Prepared {
         scenario,
+        slip_limits,
         model,
         generated,
         graph,
@@ -140,76 +157,110 @@ impl Prepared {
     pub fn simulate_with(&self, disturbances: &Disturbances) -> Runs {
         let s = &self.scenario;
         let ideal = self.ideal_run();
-        let mut executive = Executive::new(&self.model, &self.generated.policies, &self.plan);
-        let reactive = simulate(
-            &s.params,
-            &s.actual,
-            s.start,
-            &mut executive,
-            disturbances,
-            &s.sim,
-        );
-        let mut open = OpenLoop::new(ideal_controls(&ideal));
-        let open_loop = simulate(
-            &s.params,
-            &s.actual,
-            s.start,
-            &mut open,
-            disturbances,
-            &s.sim,
-        );
+        let (reactive, reactive_decisions) = self.reactive_run(&s.actual, disturbances);
+        let open_loop = self.open_loop_run(&OpenPlan::of(&ideal), disturbances);
         Runs {
             ideal,
             reactive,
-            reactive_decisions: executive.decisions().to_vec(),
+            reactive_decisions,
             open_loop,
         }
     }
 
     /// The reactive controller on the planner's own world: sensed terrain, no disturbance.
     pub fn ideal_run(&self) -> Run {
+        self.reactive_run(&self.scenario.sensed, &Disturbances::default())
+            .0
+    }
+
+    /// The executive (for a SLIP plant wrapped in the SLIP gait controller) on `terrain`.
+    fn reactive_run(
+        &self,
+        terrain: &Terrain,
+        disturbances: &Disturbances,
+    ) -> (Run, Vec<Option<Decision>>) {
         let s = &self.scenario;
-        let mut executive = Executive::new(&self.model, &self.generated.policies, &self.plan);
-        simulate(
-            &s.params,
-            &s.sensed,
-            s.start,
-            &mut executive,
-            &Disturbances::default(),
-            &s.sim,
-        )
+        let executive = Executive::new(&self.model, &self.generated.policies, &self.plan);
+        match s.plant {
+            Plant::Ball => {
+                let mut executive = executive;
+                let run = simulate(
+                    &s.params,
+                    terrain,
+                    s.start,
+                    &mut executive,
+                    disturbances,
+                    &s.sim,
+                );
+                (run, executive.decisions().to_vec())
+            }
+            Plant::Slip(slip) => {
+                let mut gait = SlipGait::new(executive, s.params, slip);
+                let run = simulate_plant(
+                    &s.params,
+                    &s.plant,
+                    terrain,
+                    s.start,
+                    &mut gait,
+                    disturbances,
+                    &s.sim,
+                );
+                (run, gait.inner().decisions().to_vec())
+            }
+        }
+    }
+
+    /// The open-loop replay of `plan` on the actual terrain.
+    fn open_loop_run(&self, plan: &OpenPlan, disturbances: &Disturbances) -> Run {
+        let s = &self.scenario;
+        match &s.plant {
+            Plant::Slip(slip) => {
+                let controls = match plan {
+                    OpenPlan::Slip(c) => c.clone(),
+                    OpenPlan::Ball(_) => Vec::new(),
+                };
+                let mut open = SlipOpenLoop::new(controls, slip);
+                simulate_plant(
+                    &s.params,
+                    &s.plant,
+                    &s.actual,
+                    s.start,
+                    &mut open,
+                    disturbances,
+                    &s.sim,
+                )
+            }
+            Plant::Ball => {
+                let controls = match plan {
+                    OpenPlan::Ball(c) => c.clone(),
+                    OpenPlan::Slip(_) => Vec::new(),
+                };
+                let mut open = OpenLoop::new(controls);
+                simulate(
+                    &s.params,
+                    &s.actual,
+                    s.start,
+                    &mut open,
+                    disturbances,
+                    &s.sim,
+                )
+            }
+        }
     }
 
     /// A Monte Carlo study: the reactive and open-loop runs under the scenario's disturbances with
     /// the seeds `first_seed .. first_seed + count`, each run independent of the others.
     pub fn study(&self, first_seed: u64, count: u64) -> Vec<StudyRun> {
         let s = &self.scenario;
-        let controls = ideal_controls(&self.ideal_run());
+        let plan = OpenPlan::of(&self.ideal_run());
         (first_seed..first_seed.saturating_add(count))
             .map(|seed| {
                 let disturbances = Disturbances {
                     seed,
                     ..s.disturbances.clone()
                 };
-                let mut executive =
-                    Executive::new(&self.model, &self.generated.policies, &self.plan);
-                let reactive = simulate(
-                    &s.params,
-                    &s.actual,
-                    s.start,
-                    &mut executive,
-                    &disturbances,
-                    &s.sim,
-                );
-                let mut open = OpenLoop::new(controls.clone());
-                let open_loop = simulate(
-                    &s.params,
-                    &s.actual,
-                    s.start,
-                    &mut open,
-                    &disturbances,
-                    &s.sim,
-                );
+                let reactive = self.reactive_run(&s.actual, &disturbances).0;
+                let open_loop = self.open_loop_run(&plan, &disturbances);
                 StudyRun {
                     seed,
                     reactive,
@@ -218,6 +269,70 @@ impl Prepared {
             })
             .collect()
     }
+}
+
+/// The open-loop plan: the controls the ideal run applied, in order.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OpenPlan {
+    /// Ball controls `(k, theta, dy)`.
+    Ball(Vec<Control>),
+    /// SLIP controls `(phi, K_c, K_d)`.
+    Slip(Vec<SlipControl>),
+}
+
+impl OpenPlan {
+    /// The plan of the ideal run (SLIP controls when its hops were SLIP hops).
+    pub fn of(ideal: &Run) -> Self {
+        if ideal.apexes.iter().any(|a| a.slip.is_some()) {
+            OpenPlan::Slip(
+                ideal
+                    .apexes
+                    .iter()
+                    .filter_map(|a| a.slip.as_ref().map(|r| r.control))
+                    .collect(),
+            )
+        } else {
+            OpenPlan::Ball(ideal_controls(ideal))
+        }
+    }
+}
+
+/// The generation parameters with the control limits `U` cut to what the SLIP reaches
+/// (`hop_slip::reach`): the table samples six apex heights over `apex_height` and five forward
+/// speeds from `stop_speed` to the top of `forward_speed`, and the slow speeds `0`, `stop/2`,
+/// `stop` for the stopping shift. The stance-shift ranges are then widened to two section lengths
+/// (see the comment inside): the returned [`DerivedLimits`] are the SLIP's own, the returned
+/// parameters what the policies use.
+pub fn slip_generation(
+    params: &hop_dynamics::Params,
+    slip: &hop_slip::SlipParams,
+    g: &GenerationParams,
+) -> (GenerationParams, DerivedLimits) {
+    let heights: Vec<_> = (0..6).map(|i| g.apex_height.lerp(i as f64 / 5.0)).collect();
+    let fast = Interval::new(
+        g.stop_speed.max(g.forward_speed.lo),
+        g.forward_speed.hi.max(g.stop_speed),
+    );
+    let speeds: Vec<_> = (0..5).map(|i| fast.lerp(i as f64 / 4.0)).collect();
+    let slow = [0.0, 0.5 * g.stop_speed, g.stop_speed];
+    let moving = hop_slip::reach_table(params, slip, &heights, &speeds);
+    let slow = hop_slip::reach_table(params, slip, &heights, &slow);
+    let limits = hop_slip::derived_limits(&moving, &slow, g.k, g.theta, g.exit_shift, g.stop_shift);
+    // A goal of G_f must be reached from *every* touchdown of a section, so the stance-shift
+    // range must be longer than a section or G_f is empty (one section long: a single liftoff
+    // point). The SLIP's is a few cm: widen it to two sections, as the ball's defaults are.
+    let l = g.section_length;
+    let exit = limits.exit_shift;
+    let exit_shift = Interval::new(exit.lo, exit.hi.max(exit.lo + 2.0 * l));
+    let half = limits.stop_shift.hi.max(l);
+    let generation = GenerationParams {
+        k: limits.k,
+        theta: limits.theta,
+        exit_shift,
+        stop_shift: Interval::new(-half, half),
+        ..g.clone()
+    };
+    (generation, limits)
 }
 
 /// One seed of a study.

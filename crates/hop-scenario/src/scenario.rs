@@ -3,7 +3,7 @@
 use hop_dynamics::{Apex, Params, Real};
 use hop_planner::PlannerOptions;
 use hop_regions::GenerationParams;
-use hop_sim::{Disturbances, SimConfig};
+use hop_sim::{Disturbances, Plant, SimConfig};
 use hop_terrain::{Surface, Terrain};
 
 use crate::format::rounded;
@@ -44,6 +44,11 @@ pub struct Scenario {
     pub work: WorkEstimate,
     /// What validation accepted with a change (e.g. a `theta` bound rounded to pi/2), to show.
     pub notes: Vec<Problem>,
+    /// The simulated plant (ball or SLIP).
+    pub plant: Plant,
+    /// For a SLIP plant: derive the policies' control limits from what the SLIP reaches
+    /// (`hop_pipeline::slip_generation`) instead of using `generation`'s (default `false`).
+    pub slip_policy_limits: bool,
 }
 
 /// Parses and validates a scenario. `source_name` (usually the file's path) prefixes every

@@ -5,12 +5,15 @@ use std::f64::consts::FRAC_PI_2;
 use hop_dynamics::{Apex, Interval, Params, Real};
 use hop_planner::PlannerOptions;
 use hop_regions::GenerationParams;
-use hop_sim::{ActuationError, Disturbances, MeasurementNoise, SimConfig, Tolerance, Wind};
+use hop_sim::{ActuationError, Disturbances, MeasurementNoise, Plant, SimConfig, Tolerance, Wind};
+use hop_slip::{SlipLimits, SlipParams};
 use hop_terrain::{HOLE_DEPTH, PieceSpec, Surface, Terrain};
 
 use crate::format::{num, range};
 use crate::rules::{self, Limits, THETA_SLACK, WorkEstimate};
-use crate::schema::{PieceDef, PoliciesDef, Range, ScenarioDef, StateDef};
+use crate::schema::{
+    PieceDef, PlantDef, PoliciesDef, PolicyLimitsDef, Range, ScenarioDef, StateDef,
+};
 use crate::{Problem, Result, Scenario, ScenarioError};
 
 /// Largest number of gust sinusoids the simulator accepts (mirrors hop-sim's limit).
@@ -162,6 +165,7 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
         );
     }
     c.positive("time_step", def.time_step);
+    let plant = params.as_ref().and_then(|p| plant(&mut c, &def.plant, p));
 
     let sensed_field = if def.sensed_terrain.is_some() {
         "sensed_terrain"
@@ -172,8 +176,8 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
         source_name: source_name.to_owned(),
         problems,
     };
-    match (params, actual, sensed) {
-        (Some(params), Some(actual), Some(sensed)) if c.problems.is_empty() => {
+    match (params, actual, sensed, plant) {
+        (Some(params), Some(actual), Some(sensed), Some(plant)) if c.problems.is_empty() => {
             // Bounded work, then the libraries' own first steps (see `rules`).
             let work = rules::work(
                 &mut c,
@@ -186,7 +190,7 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
             if !c.problems.is_empty() {
                 return Err(invalid(c.problems));
             }
-            let scenario = build(def, params, actual, sensed, work, c.notes);
+            let scenario = build(def, params, actual, sensed, plant, work, c.notes);
             let problems = rules::dry_run(&scenario, sensed_field);
             if problems.is_empty() {
                 Ok(scenario)
@@ -207,6 +211,7 @@ fn build(
     params: Params,
     actual: Terrain,
     sensed: Terrain,
+    plant: Plant,
     work: WorkEstimate,
     notes: Vec<Problem>,
 ) -> Scenario {
@@ -282,6 +287,61 @@ fn build(
         },
         work,
         notes,
+        plant,
+        slip_policy_limits: matches!(
+            def.plant,
+            PlantDef::Slip {
+                policy_limits: PolicyLimitsDef::Derived,
+                ..
+            }
+        ),
+    }
+}
+
+/// The plant: `Ball`, or a SLIP whose parameters `hop_slip::SlipParams::validate` accepts (its
+/// field names prefixed with `plant.`).
+fn plant(c: &mut Checker, def: &PlantDef, params: &Params) -> Option<Plant> {
+    let PlantDef::Slip {
+        stiffness,
+        damping,
+        limits,
+        min_leg_fraction,
+        ..
+    } = *def
+    else {
+        return Some(Plant::Ball);
+    };
+    let angle = c.range("plant.limits.touchdown_angle", limits.touchdown_angle);
+    let k = c.range("plant.limits.stiffness", limits.stiffness);
+    let (angle, k) = (angle?, k?);
+    let slip = SlipParams {
+        stiffness,
+        damping,
+        limits: SlipLimits {
+            touchdown_angle: angle,
+            stiffness: k,
+        },
+        min_leg_fraction,
+    };
+    match slip.validate(params) {
+        Ok(()) => Some(Plant::Slip(slip)),
+        Err(hop_slip::Error::InvalidParameter {
+            field,
+            expected,
+            value,
+        }) => {
+            c.push(format!("plant.{field}"), num(value), expected);
+            None
+        }
+        Err(hop_slip::Error::InvalidRange {
+            field,
+            expected,
+            lo,
+            hi,
+        }) => {
+            c.push(format!("plant.{field}"), range((lo, hi)), expected);
+            None
+        }
     }
 }
 

@@ -7,3 +7,4 @@ mod common;
 mod construction;
 mod generated;
 mod height;
+mod segment;
