@@ -16,5 +16,7 @@
 
 mod graph;
 pub mod search;
+mod subset;
 
 pub use graph::{Edge, GraphOptions, GraphStats, PreparesGraph, build};
+pub use subset::edges_between;

@@ -2,6 +2,8 @@
 
 use hop_dynamics::{Apex, Control};
 
+use crate::Observation;
+
 /// A control decision at one apex: the control input `u = (k, theta, dy)` and an optional label.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Command {
@@ -36,17 +38,27 @@ pub trait Controller {
     /// The command for the next bounce given the measured apex `X~_n`; `None` when no policy applies
     /// (the run then ends as [`crate::Outcome::NoPolicy`]).
     fn decide(&mut self, measured: &Apex) -> Option<Command>;
+
+    /// What the hopper sensed of the terrain (see [`crate::Sensing`]): called after each
+    /// touchdown and at each apex before [`Controller::decide`]. Ignored by default.
+    fn observe(&mut self, _observation: &Observation) {}
 }
 
 impl<C: Controller + ?Sized> Controller for &mut C {
     fn decide(&mut self, measured: &Apex) -> Option<Command> {
         (**self).decide(measured)
     }
+    fn observe(&mut self, observation: &Observation) {
+        (**self).observe(observation);
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for Box<C> {
     fn decide(&mut self, measured: &Apex) -> Option<Command> {
         (**self).decide(measured)
+    }
+    fn observe(&mut self, observation: &Observation) {
+        (**self).observe(observation);
     }
 }
 

@@ -19,6 +19,7 @@ mod error;
 mod flight;
 mod random;
 mod run;
+mod sensing;
 mod sim;
 
 pub use config::{
@@ -29,4 +30,5 @@ pub use error::{Error, Result};
 pub use flight::{MAX_FLIGHT_STEPS, PATH_SAMPLE_INTERVAL};
 pub use random::WindForce;
 pub use run::{ApexRecord, CrashCause, Outcome, Run};
-pub use sim::simulate;
+pub use sensing::{Observation, Sensing};
+pub use sim::{simulate, simulate_sensing};

@@ -21,6 +21,8 @@ pub(crate) enum Stream {
     Measurement = 2,
     /// Actuation error (three normals per bounce).
     Actuation = 3,
+    /// Sensed terrain heights (one normal per touchdown or scanned piece).
+    Sensing = 4,
 }
 
 /// The ChaCha8 generator of `stream` for `seed`: `ChaCha8Rng::seed_from_u64(seed)` on its own stream.

@@ -2,12 +2,13 @@
 
 use hop_dynamics::flight::Touchdown;
 use hop_dynamics::stance::stance;
-use hop_dynamics::{Apex, Control, Params, Vector2};
+use hop_dynamics::{Apex, Control, Interval, Params, Vector2};
 use hop_terrain::{ContactKind, Terrain};
 use rand_chacha::ChaCha8Rng;
 
 use crate::flight::{FlightEnd, FlightState, Integrator, PathRecorder, Surfaces};
 use crate::random::{Stream, WindForce, normal3, stream_rng};
+use crate::sensing::{self, Sensing};
 use crate::{ApexRecord, Controller, CrashCause, Disturbances, Error, Outcome, Run, SimConfig};
 
 /// The measured apex: `X~ = X + (s_y n1, s_z n2, s_yd n3)` with standard normal `n_i`.
@@ -64,6 +65,29 @@ pub fn simulate(
     disturbances: &Disturbances,
     config: &SimConfig,
 ) -> Run {
+    simulate_sensing(
+        params,
+        actual_ground,
+        start,
+        controller,
+        disturbances,
+        config,
+        &Sensing::default(),
+    )
+}
+
+/// [`simulate`] with the hopper sensing the terrain: after each touchdown on ground the
+/// controller observes the contact height, and at each apex, before it decides, the forward scan
+/// (see [`Sensing`]). With `Sensing::default()` this is `simulate`.
+pub fn simulate_sensing(
+    params: &Params,
+    actual_ground: &Terrain,
+    start: Apex,
+    controller: &mut dyn Controller,
+    disturbances: &Disturbances,
+    config: &SimConfig,
+    sensing: &Sensing,
+) -> Run {
     let mut run = Run {
         apexes: Vec::new(),
         outcome: Outcome::OutOfHops,
@@ -78,6 +102,8 @@ pub fn simulate(
     let wind = WindForce::new(&disturbances.wind, disturbances.seed);
     let mut measurement_rng = stream_rng(disturbances.seed, Stream::Measurement);
     let mut actuation_rng = stream_rng(disturbances.seed, Stream::Actuation);
+    let mut sensing_rng = stream_rng(disturbances.seed, Stream::Sensing);
+    let height_noise = disturbances.measurement.z;
     let integrator = Integrator {
         mass: params.mass(),
         gravity: params.gravity(),
@@ -112,6 +138,15 @@ pub fn simulate(
         if hop >= config.max_hops {
             run.apexes.push(record);
             break Outcome::OutOfHops;
+        }
+        if let Some(horizon) = sensing.horizon {
+            let span = if apex.yd >= 0.0 {
+                Interval::new(apex.y, apex.y + horizon)
+            } else {
+                Interval::new(apex.y - horizon, apex.y)
+            };
+            let seen = sensing::scan(actual_ground, span, height_noise, &mut sensing_rng);
+            controller.observe(&seen);
         }
         let Some(command) = controller.decide(&measured) else {
             run.apexes.push(record);
@@ -166,6 +201,16 @@ pub fn simulate(
             z: contact.point.y,
             velocity: touchdown_state.velocity,
         };
+        if sensing.touchdown {
+            let felt = sensing::touchdown(
+                touchdown.y,
+                touchdown.z,
+                params.leg_length(),
+                height_noise,
+                &mut sensing_rng,
+            );
+            controller.observe(&felt);
+        }
         record.touchdown = Some(contact.point);
         record.touchdown_time = Some(touchdown_time);
         record.touchdown_velocity = Some(touchdown.velocity);

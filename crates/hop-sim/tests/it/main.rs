@@ -6,4 +6,5 @@ mod contacts;
 mod flight;
 mod outcomes;
 mod reproducibility;
+mod sensing;
 mod wind;

@@ -1,0 +1,152 @@
+//! Sensing: touchdown heights and forward scans report the actual terrain; without sensing a run
+//! is unchanged; noise is seeded and leaves the other streams alone.
+
+use crate::common::*;
+use hop_dynamics::{Apex, Control};
+use hop_sim::{
+    Command, Controller, Disturbances, MeasurementNoise, Observation, Sensing, simulate,
+    simulate_sensing,
+};
+use hop_terrain::Surface;
+
+/// Replays a control sequence and records what it observes.
+struct Recorder {
+    controls: Vec<Control>,
+    next: usize,
+    seen: Vec<(usize, Observation)>,
+}
+
+impl Controller for Recorder {
+    fn decide(&mut self, _measured: &Apex) -> Option<Command> {
+        let c = *self.controls.get(self.next)?;
+        self.next += 1;
+        Some(Command::new(c))
+    }
+    fn observe(&mut self, observation: &Observation) {
+        self.seen.push((self.next, observation.clone()));
+    }
+}
+
+fn world() -> hop_terrain::Terrain {
+    terrain(&[
+        ground(0.0, 1.0, -0.2),
+        ground(1.0, 2.0, 0.0),
+        hole(2.0, 2.5, -1.0),
+        ground(2.5, 6.0, 0.1),
+    ])
+}
+
+fn recorder() -> Recorder {
+    Recorder {
+        controls: vec![Control::SYMMETRIC; 6],
+        next: 0,
+        seen: Vec::new(),
+    }
+}
+
+#[test]
+fn touchdowns_and_scans_report_the_actual_terrain() {
+    let actual = world();
+    let sensing = Sensing {
+        touchdown: true,
+        horizon: Some(2.0),
+    };
+    let mut c = recorder();
+    let run = simulate_sensing(
+        &params(),
+        &actual,
+        Apex::new(0.2, 1.0, 0.5),
+        &mut c,
+        &Disturbances::default(),
+        &config(6, 1e-3),
+        &sensing,
+    );
+    let touchdowns: Vec<_> = run.apexes.iter().filter_map(|a| a.touchdown).collect();
+    assert!(touchdowns.len() >= 3, "{:?}", run.outcome);
+    let felt: Vec<_> = c
+        .seen
+        .iter()
+        .filter_map(|(_, o)| match o {
+            Observation::Touchdown { y, height } => Some((*y, *height)),
+            Observation::Scan { .. } => None,
+        })
+        .collect();
+    assert_eq!(felt.len(), touchdowns.len());
+    for ((y, h), p) in felt.iter().zip(&touchdowns) {
+        assert_eq!(*y, p.x);
+        assert!((h - actual.height_at(*y)).abs() < 1e-9, "{y}: {h}");
+    }
+    let mut scans = 0;
+    for (hop, o) in &c.seen {
+        let Observation::Scan { span, pieces } = o else {
+            continue;
+        };
+        scans += 1;
+        let apex = run.apexes[*hop].state;
+        assert_eq!(span.lo, apex.y);
+        assert_eq!(span.hi, apex.y + 2.0);
+        assert_eq!(pieces.first().unwrap().start, span.lo);
+        assert_eq!(pieces.last().unwrap().end, span.hi);
+        for w in pieces.windows(2) {
+            assert_eq!(w[0].end, w[1].start);
+        }
+        for p in pieces {
+            let mid = 0.5 * (p.start + p.end);
+            assert_eq!(p.height, actual.height_at(mid));
+            let piece = actual
+                .piece_index_at(mid)
+                .map(|i| actual.pieces()[i].surface);
+            assert_eq!(piece.unwrap_or(Surface::Hole), p.surface);
+        }
+    }
+    let decided = run.apexes.iter().filter(|a| a.command.is_some()).count();
+    assert_eq!(scans, decided);
+}
+
+#[test]
+fn sensing_changes_nothing_of_the_run() {
+    let actual = world();
+    let disturbances = Disturbances {
+        seed: 3,
+        measurement: MeasurementNoise {
+            y: 0.01,
+            z: 0.01,
+            yd: 0.01,
+        },
+        ..Disturbances::default()
+    };
+    let start = Apex::new(0.2, 1.0, 0.5);
+    let plain = simulate(
+        &params(),
+        &actual,
+        start,
+        &mut recorder(),
+        &disturbances,
+        &config(6, 1e-3),
+    );
+    let mut c = recorder();
+    let sensed = simulate_sensing(
+        &params(),
+        &actual,
+        start,
+        &mut c,
+        &disturbances,
+        &config(6, 1e-3),
+        &Sensing {
+            touchdown: true,
+            horizon: Some(1.5),
+        },
+    );
+    assert_eq!(plain, sensed);
+    // The sensed heights are noisy (s_z = 0.01) yet near the truth.
+    let errors: Vec<f64> = c
+        .seen
+        .iter()
+        .filter_map(|(_, o)| match o {
+            Observation::Touchdown { y, height } => Some(height - actual.height_at(*y)),
+            Observation::Scan { .. } => None,
+        })
+        .collect();
+    assert!(errors.iter().any(|e| *e != 0.0));
+    assert!(errors.iter().all(|e| e.abs() < 0.05), "{errors:?}");
+}
