@@ -39,22 +39,28 @@ pub fn edges_between(
         let Some(goal_box) = from.goal_box() else {
             return Vec::new();
         };
+        // The targets within reach and box overlap; the goal nodes only when there is one.
+        let candidates: Vec<usize> = targets
+            .iter()
+            .copied()
+            .filter(|&to| {
+                policies[to].domain_box().is_some_and(|domain_box| {
+                    domain_box.y.lo <= goal_box.y.hi
+                        && domain_box.y.hi >= goal_box.y.lo
+                        && goal_box.intersect(&domain_box).is_some()
+                })
+            })
+            .collect();
+        if candidates.is_empty() {
+            return Vec::new();
+        }
         let nodes = GoalNodes::new(model, from, grid.nodes);
         if nodes.is_empty() {
             return Vec::new();
         }
         let mut out = Vec::new();
-        for &to in &targets {
+        for to in candidates {
             let target = &policies[to];
-            let Some(domain_box) = target.domain_box() else {
-                continue;
-            };
-            if domain_box.y.lo > goal_box.y.hi || domain_box.y.hi < goal_box.y.lo {
-                continue;
-            }
-            if goal_box.intersect(&domain_box).is_none() {
-                continue;
-            }
             if let Some(w) = witness(model, from, target, &nodes, &grid) {
                 out.push(Edge {
                     from: i,

@@ -206,6 +206,23 @@ impl Policy {
         policy
     }
 
+    /// The same policy under a new id and section numbering, after the map around it changed
+    /// without touching what its sets read: `section` must have the same span and height (its
+    /// flat ground may differ: only [`Policy::safety_depth`] reads it).
+    pub fn renumbered(&self, id: usize, section: Section) -> Policy {
+        debug_assert!(
+            section.start == self.section.start
+                && section.end == self.section.end
+                && section.height == self.section.height
+        );
+        Policy {
+            id,
+            name: format!("s{}.{}.e{}", section.index, self.kind.name(), self.level),
+            section,
+            ..self.clone()
+        }
+    }
+
     /// Dense id (index in the policy table).
     #[inline]
     pub fn id(&self) -> usize {
