@@ -78,11 +78,15 @@ fn print_report(p: &Prepared, runs: &Runs) {
         "end z",
         "to goal"
     );
-    for (label, run) in [
+    let mut rows = vec![
         ("ideal", &runs.ideal),
         ("reactive", &runs.reactive),
         ("open_loop", &runs.open_loop),
-    ] {
+    ];
+    if let Some(m) = &runs.mapping {
+        rows.push(("mapping", &m.run));
+    }
+    for (label, run) in rows {
         let (y, z) = end_point(run);
         let goal = s.goal;
         let distance = ((y - goal.y).powi(2) + (z - goal.z).powi(2)).sqrt();
@@ -102,6 +106,61 @@ fn print_report(p: &Prepared, runs: &Runs) {
         "reactive policy sequence: {}",
         selected_names(&p.generated, &runs.reactive).join(" ")
     );
+    if let Some(m) = &runs.mapping {
+        print_mapping(p, m);
+    }
+}
+
+/// The mapping executive's work per map change, and a full rebuild on the final map to compare.
+fn print_mapping(p: &Prepared, m: &hop_pipeline::MappingRun) {
+    crate::say!();
+    crate::say!(
+        "{:>4} {:>8} {:>12} {:>9} {:>10} {:>10} {:>10}",
+        "hop",
+        "changes",
+        "regenerated",
+        "reground",
+        "edges",
+        "repair",
+        "replan"
+    );
+    let mut repairs: Vec<f64> = Vec::new();
+    for h in m.log.iter().filter(|h| h.map_changes > 0) {
+        crate::say!(
+            "{:>4} {:>8} {:>12} {:>9} {:>10} {:>10} {:>10}{}",
+            h.hop,
+            h.map_changes,
+            h.repair.regenerated,
+            h.repair.reground,
+            h.repair.edges_recomputed,
+            seconds(h.repair.time),
+            seconds(h.plan_time),
+            if h.plan_failed { "  plan failed" } else { "" }
+        );
+        repairs.push(h.repair.time.as_secs_f64());
+    }
+    let final_model = m.network.model.clone();
+    let t = std::time::Instant::now();
+    let scratch =
+        hop_mapping::Network::build(final_model, &p.scenario.generation, &p.graph_options);
+    let full = t.elapsed();
+    repairs.sort_by(f64::total_cmp);
+    let same = scratch
+        .as_ref()
+        .is_ok_and(|s| s.graph.edges() == m.network.graph.edges());
+    if let (Some(max), false) = (repairs.last(), repairs.is_empty()) {
+        let median = repairs[repairs.len() / 2];
+        crate::say!(
+            "map changes: {}; repair median {:.1} ms, max {:.1} ms; full rebuild on the final map {:.1} ms (median repair / rebuild = {:.3}); repaired graph equals the rebuild: {same}",
+            repairs.len(),
+            1e3 * median,
+            1e3 * max,
+            1e3 * full.as_secs_f64(),
+            median / full.as_secs_f64()
+        );
+    } else {
+        crate::say!("map changes: none");
+    }
 }
 
 /// Where a run ended: the crash point, or the last apex.

@@ -15,10 +15,16 @@ use std::time::{Duration, Instant};
 use hop_dynamics::Control;
 use hop_executive::{Decision, Executive, OpenLoop};
 use hop_graph::{GraphOptions, PreparesGraph};
+use hop_mapping::{HopLog, MapOptions, MappingExecutive, MappingSetup, Network};
 use hop_planner::Plan;
 use hop_regions::{Generated, Model};
+use hop_scenario::ControllerKind;
 use hop_scenario::Scenario;
-use hop_sim::{Disturbances, Run, simulate};
+use hop_sim::{Disturbances, Run, simulate, simulate_sensing};
+use hop_terrain::{PieceSpec, Surface, Terrain};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
 
 /// What can stop a scenario from running.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -62,6 +68,8 @@ pub struct Prepared {
     pub plan: Plan,
     /// Time of each stage so far.
     pub timings: Timings,
+    /// The graph options it was built with (the mapping executive repairs with the same).
+    pub graph_options: GraphOptions,
 }
 
 /// The three simulated runs.
@@ -75,6 +83,21 @@ pub struct Runs {
     pub reactive_decisions: Vec<Option<Decision>>,
     /// The ideal run's controls replayed on the actual terrain under the disturbances.
     pub open_loop: Run,
+    /// The mapping executive's run (when the scenario's controller is `Mapping`).
+    pub mapping: Option<MappingRun>,
+}
+
+/// A run of the mapping executive and what it did at every apex.
+#[derive(Debug, Clone)]
+pub struct MappingRun {
+    /// The run.
+    pub run: Run,
+    /// Per apex: map changes, repair, replanning.
+    pub log: Vec<HopLog>,
+    /// The executive's decision at every apex.
+    pub decisions: Vec<Option<Decision>>,
+    /// The policies and graph at the end of the run (over the final map).
+    pub network: Network,
 }
 
 /// Generates the policies, builds the graph and plans. `progress` is called once per policy
@@ -111,7 +134,50 @@ pub fn prepare(
         graph,
         plan,
         timings,
+        graph_options: *graph_options,
     })
+}
+
+/// [`prepare`] over the sensed terrain with the scenario's random height error drawn from
+/// `seed` (see [`sensed_with_error`]).
+pub fn prepare_seeded(
+    mut scenario: Scenario,
+    seed: u64,
+    graph_options: &GraphOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Prepared> {
+    scenario.sensed = sensed_with_error(&scenario, seed);
+    prepare(scenario, graph_options, progress)
+}
+
+/// The sensed terrain with a random error `N(0, sensed_error^2)` added to every ground piece's
+/// height, drawn from `seed` (ChaCha8, its own stream); the sensed terrain itself when
+/// `sensed_error` is 0.
+pub fn sensed_with_error(scenario: &Scenario, seed: u64) -> Terrain {
+    let sd = scenario.sensed_error;
+    let Ok(normal) = Normal::new(0.0, sd) else {
+        return scenario.sensed.clone();
+    };
+    if !(sd > 0.0) {
+        return scenario.sensed.clone();
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(11);
+    let pieces: Vec<PieceSpec> = scenario
+        .sensed
+        .pieces()
+        .iter()
+        .map(|p| PieceSpec {
+            start: p.start,
+            end: p.end,
+            height: match p.surface {
+                Surface::Ground => p.height + normal.sample(&mut rng),
+                Surface::Hole => p.height,
+            },
+            surface: p.surface,
+        })
+        .collect();
+    Terrain::new(&pieces).unwrap_or_else(|_| scenario.sensed.clone())
 }
 
 impl Prepared {
@@ -145,12 +211,52 @@ impl Prepared {
             disturbances,
             &s.sim,
         );
+        let mapping = (s.controller == ControllerKind::Mapping)
+            .then(|| self.mapping_run(disturbances))
+            .flatten();
         Runs {
             ideal,
             reactive,
             reactive_decisions: executive.decisions().to_vec(),
             open_loop,
+            mapping,
         }
+    }
+
+    /// The mapping executive on the actual terrain, sensing as the scenario says; `None` when its
+    /// map options are invalid (validation rules them out).
+    pub fn mapping_run(&self, disturbances: &Disturbances) -> Option<MappingRun> {
+        let s = &self.scenario;
+        let network = Network {
+            model: self.model.clone(),
+            generated: self.generated.clone(),
+            graph: self.graph.clone(),
+        };
+        let setup = MappingSetup {
+            generation: s.generation.clone(),
+            graph: self.graph_options,
+            planner: s.planner,
+            goal: s.goal,
+            map: MapOptions {
+                tolerance: s.sensing.tolerance,
+            },
+        };
+        let mut executive = MappingExecutive::new(network, self.plan.clone(), setup).ok()?;
+        let run = simulate_sensing(
+            &s.params,
+            &s.actual,
+            s.start,
+            &mut executive,
+            disturbances,
+            &s.sim,
+            &s.sensing.sensor,
+        );
+        Some(MappingRun {
+            run,
+            log: executive.log().to_vec(),
+            decisions: executive.decisions().to_vec(),
+            network: executive.network().clone(),
+        })
     }
 
     /// The reactive controller on the planner's own world: sensed terrain, no disturbance.

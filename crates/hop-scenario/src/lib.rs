@@ -28,5 +28,5 @@ pub mod schema;
 mod validate;
 
 pub use error::{Problem, Result, ScenarioError};
-pub use scenario::{Scenario, load, parse};
+pub use scenario::{ControllerKind, Scenario, SensingConfig, load, parse};
 pub use validate::MAX_HOPS;

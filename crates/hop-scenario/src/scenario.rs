@@ -3,7 +3,7 @@
 use hop_dynamics::{Apex, Params, Real};
 use hop_planner::PlannerOptions;
 use hop_regions::GenerationParams;
-use hop_sim::{Disturbances, SimConfig};
+use hop_sim::{Disturbances, Sensing, SimConfig};
 use hop_terrain::{Surface, Terrain};
 
 use crate::format::rounded;
@@ -37,6 +37,35 @@ pub struct Scenario {
     pub disturbances: Disturbances,
     /// Weights of the planner's cost function.
     pub planner: PlannerOptions,
+    /// The controller of the closed-loop run.
+    pub controller: ControllerKind,
+    /// What is sensed and how the map follows (`sensor` all off without a `sensing` section).
+    pub sensing: SensingConfig,
+    /// Standard deviation of the random per-piece error of the sensed heights, m (0: none).
+    pub sensed_error: Real,
+}
+
+/// Which executive runs the closed loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ControllerKind {
+    /// The reactive executive over the fixed sensed map.
+    #[default]
+    Reactive,
+    /// The mapping executive (hop-mapping).
+    Mapping,
+}
+
+/// The `sensing` section as library values.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SensingConfig {
+    /// What the simulator reports.
+    pub sensor: Sensing,
+    /// Nothing is known beyond the horizon at the start (the sensed map is `unknown_height`).
+    pub unknown_beyond: bool,
+    /// Height assumed for unknown ground, m.
+    pub unknown_height: Real,
+    /// Map-update tolerance, m.
+    pub tolerance: Real,
 }
 
 /// Parses and validates a scenario. `source_name` (usually the file's path) prefixes every

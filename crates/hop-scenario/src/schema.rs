@@ -57,6 +57,57 @@ pub struct ScenarioDef {
     /// Integration step of the simulator, s.
     #[serde(default = "default_time_step")]
     pub time_step: Real,
+    /// The controller of the closed-loop run (default `Reactive`).
+    #[serde(default)]
+    pub controller: ControllerDef,
+    /// What the hopper senses while it runs and how the map follows (default: nothing sensed).
+    #[serde(default)]
+    pub sensing: Option<SensingDef>,
+    /// Standard deviation of a random error added to every ground piece's height of the sensed
+    /// terrain, drawn from the disturbance seed (a new map per seed), m (default 0).
+    #[serde(default)]
+    pub sensed_error: Real,
+}
+
+/// `controller: Reactive` or `controller: Mapping`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+pub enum ControllerDef {
+    /// The reactive executive over the fixed sensed map.
+    #[default]
+    Reactive,
+    /// The mapping executive: corrects the map from what it senses, repairs and replans.
+    Mapping,
+}
+
+/// `sensing: (touchdown: true, horizon: Some(2.0), unknown_beyond: false, tolerance: 0.05,
+/// unknown_height: 0.0)`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "Sensing", deny_unknown_fields)]
+pub struct SensingDef {
+    /// Sense the ground height at each touchdown (default true).
+    #[serde(default = "yes")]
+    pub touchdown: bool,
+    /// Range of the forward scan at each apex, m (default none).
+    #[serde(default)]
+    pub horizon: Option<Real>,
+    /// Nothing is known beyond the first scan: the prior map is flat ground at `unknown_height`
+    /// over the sensed terrain's extent (default false).
+    #[serde(default)]
+    pub unknown_beyond: bool,
+    /// Height assumed for unknown ground, m (default 0).
+    #[serde(default)]
+    pub unknown_height: Real,
+    /// A sensed height that differs from the map by more than this changes it, m (default 0.05).
+    #[serde(default = "default_map_tolerance")]
+    pub tolerance: Real,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn default_map_tolerance() -> Real {
+    0.05
 }
 
 fn default_max_hops() -> usize {

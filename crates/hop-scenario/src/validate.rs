@@ -5,10 +5,14 @@ use std::f64::consts::FRAC_PI_2;
 use hop_dynamics::{Apex, Interval, Params, Real};
 use hop_planner::PlannerOptions;
 use hop_regions::GenerationParams;
-use hop_sim::{ActuationError, Disturbances, MeasurementNoise, SimConfig, Tolerance, Wind};
+use hop_sim::{
+    ActuationError, Disturbances, MeasurementNoise, Sensing, SimConfig, Tolerance, Wind,
+};
 use hop_terrain::{HOLE_DEPTH, PieceSpec, Surface, Terrain};
 
 use crate::format::{num, range};
+use crate::scenario::{ControllerKind, SensingConfig};
+use crate::schema::ControllerDef;
 use crate::schema::{PieceDef, PoliciesDef, Range, ScenarioDef, StateDef};
 use crate::{Problem, Result, Scenario, ScenarioError};
 
@@ -149,6 +153,7 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
         );
     }
     c.positive("time_step", def.time_step);
+    sensing_checks(&mut c, def);
 
     match (params, actual, sensed) {
         (Some(params), Some(actual), Some(sensed)) if c.problems.is_empty() => {
@@ -218,7 +223,31 @@ fn build(def: &ScenarioDef, params: Params, actual: Terrain, sensed: Terrain) ->
         safety_weight: def.planner.safety_weight,
         height_weight: def.planner.height_weight,
     };
+    let sensing = def
+        .sensing
+        .map_or(SensingConfig::default(), |d| SensingConfig {
+            sensor: Sensing {
+                touchdown: d.touchdown,
+                horizon: d.horizon,
+            },
+            unknown_beyond: d.unknown_beyond,
+            unknown_height: d.unknown_height,
+            tolerance: d.tolerance,
+        });
+    let controller = match def.controller {
+        ControllerDef::Reactive => ControllerKind::Reactive,
+        ControllerDef::Mapping => ControllerKind::Mapping,
+    };
+    let sensed = if sensing.unknown_beyond {
+        let (lo, hi) = sensed.extent();
+        Terrain::new(&[PieceSpec::ground(lo, hi, sensing.unknown_height)]).unwrap_or(sensed)
+    } else {
+        sensed
+    };
     Scenario {
+        controller,
+        sensing,
+        sensed_error: def.sensed_error,
         planner,
         name: def.name.clone(),
         description: def.description.clone(),
@@ -719,4 +748,24 @@ fn disturbances(c: &mut Checker, def: &ScenarioDef) {
     ] {
         c.non_negative(field, v, "a standard deviation");
     }
+}
+
+/// The `sensing` section and `sensed_error`: finite values, a positive horizon, a horizon when
+/// nothing is known beyond it.
+fn sensing_checks(c: &mut Checker, def: &ScenarioDef) {
+    c.non_negative("sensed_error", def.sensed_error, "a standard deviation");
+    let Some(s) = def.sensing else {
+        return;
+    };
+    if let Some(h) = s.horizon {
+        c.positive("sensing.horizon", h);
+    } else if s.unknown_beyond {
+        c.push(
+            "sensing.unknown_beyond",
+            "true",
+            "needs a sensing.horizon (nothing would ever be known)",
+        );
+    }
+    c.finite("sensing.unknown_height", s.unknown_height);
+    c.non_negative("sensing.tolerance", s.tolerance, "a tolerance");
 }
