@@ -31,6 +31,9 @@ pub struct Args {
 /// Plans once, then runs the reactive and open-loop controllers for every seed.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.file)?;
+    if scenario.sensed_error > 0.0 || scenario.controller == hop_scenario::ControllerKind::Mapping {
+        return map_study(args, scenario);
+    }
     let bar = progress_bar(policy_estimate(&scenario), "prepares graph");
     let prepared = prepare(scenario, &GraphOptions::default(), &|| bar.inc(1))?;
     bar.finish_and_clear();
@@ -101,5 +104,69 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("out/{}-study.svg", s.name)));
     write_file(&path, &run_figure(&figure)?, "figure")?;
+    Ok(())
+}
+
+/// A new sensed map per seed (when the scenario has `sensed_error`), prepared from scratch, then
+/// the reactive, mapping and open-loop runs with that seed's disturbances.
+fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()> {
+    let bar = indicatif::ProgressBar::new(args.seeds);
+    let mut outcomes: Vec<[String; 3]> = Vec::new();
+    let mut failed = Vec::new();
+    for seed in args.first_seed..args.first_seed.saturating_add(args.seeds) {
+        let prepared =
+            hop_pipeline::prepare_seeded(scenario.clone(), seed, &GraphOptions::default(), &|| {})?;
+        let disturbances = hop_sim::Disturbances {
+            seed,
+            ..scenario.disturbances.clone()
+        };
+        let runs = prepared.simulate_with(&disturbances);
+        let mapping = runs
+            .mapping
+            .as_ref()
+            .map_or("none".to_string(), |m| m.run.outcome.name().to_string());
+        if runs
+            .mapping
+            .as_ref()
+            .is_some_and(|m| !m.run.outcome.is_success())
+        {
+            failed.push(seed);
+        }
+        outcomes.push([
+            runs.reactive.outcome.name().to_string(),
+            mapping,
+            runs.open_loop.outcome.name().to_string(),
+        ]);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    crate::say!(
+        "scenario {}: {} seeds from {}, a new sensed map per seed (height error sd {} m)",
+        scenario.name,
+        outcomes.len(),
+        args.first_seed,
+        scenario.sensed_error
+    );
+    crate::say!(
+        "{:<10} {:>12} {:>8} {:>10} {:>11}",
+        "controller",
+        "reached_goal",
+        "crashed",
+        "no_policy",
+        "out_of_hops"
+    );
+    for (column, label) in ["reactive", "mapping", "open_loop"].iter().enumerate() {
+        let count = |name: &str| outcomes.iter().filter(|o| o[column] == name).count();
+        crate::say!(
+            "{label:<10} {:>12} {:>8} {:>10} {:>11}",
+            count("reached_goal"),
+            count("crashed"),
+            count("no_policy"),
+            count("out_of_hops")
+        );
+    }
+    if !failed.is_empty() {
+        crate::say!("mapping failed on seeds {failed:?}");
+    }
     Ok(())
 }

@@ -40,6 +40,24 @@ fn summary(p: &Prepared, runs: &Runs) -> String {
         "reactive policies: {}\n",
         selected_names(&p.generated, &runs.reactive).join(" ")
     );
+    if let Some(m) = &runs.mapping {
+        let end = m.run.final_apex().map(|a| a.state).unwrap_or_default();
+        let changed: Vec<String> = m
+            .log
+            .iter()
+            .filter(|h| h.map_changes > 0)
+            .map(|h| format!("{}:{}", h.hop, h.repair.regenerated))
+            .collect();
+        out += &format!(
+            "mapping: {} after {} hops, last apex ({:.2}, {:.2}, {:.2})\nmap changes at hops (hop:regenerated): {}\n",
+            m.run.outcome.name(),
+            m.run.hops(),
+            end.y,
+            end.z,
+            end.yd,
+            changed.join(" ")
+        );
+    }
     out
 }
 
