@@ -115,8 +115,9 @@ fn print_report(p: &Prepared, runs: &Runs) {
 fn print_mapping(p: &Prepared, m: &hop_pipeline::MappingRun) {
     crate::say!();
     crate::say!(
-        "{:>4} {:>8} {:>12} {:>9} {:>10} {:>10} {:>10}",
+        "{:>4} {:>7} {:>8} {:>12} {:>9} {:>7} {:>9} {:>8}  policy -> hands over to",
         "hop",
+        "apex y",
         "changes",
         "regenerated",
         "reground",
@@ -125,19 +126,27 @@ fn print_mapping(p: &Prepared, m: &hop_pipeline::MappingRun) {
         "replan"
     );
     let mut repairs: Vec<f64> = Vec::new();
-    for h in m.log.iter().filter(|h| h.map_changes > 0) {
+    for (h, apex) in m.log.iter().zip(&m.run.apexes) {
+        let (policy, next) = m.names.get(h.hop).cloned().unwrap_or_default();
+        let changed = h.map_changes > 0;
+        let dash = |v: String| if changed { v } else { "-".to_string() };
         crate::say!(
-            "{:>4} {:>8} {:>12} {:>9} {:>10} {:>10} {:>10}{}",
+            "{:>4} {:>7.3} {:>8} {:>12} {:>9} {:>7} {:>9} {:>8}  {} -> {}{}",
             h.hop,
+            apex.state.y,
             h.map_changes,
-            h.repair.regenerated,
-            h.repair.reground,
-            h.repair.edges_recomputed,
-            seconds(h.repair.time),
-            seconds(h.plan_time),
-            if h.plan_failed { "  plan failed" } else { "" }
+            dash(h.repair.regenerated.to_string()),
+            dash(h.repair.reground.to_string()),
+            dash(h.repair.edges_recomputed.to_string()),
+            dash(seconds(h.repair.time)),
+            dash(seconds(h.plan_time)),
+            policy.as_deref().unwrap_or("none"),
+            next.as_deref().unwrap_or("goal"),
+            if h.plan_failed { "  (plan failed)" } else { "" }
         );
-        repairs.push(h.repair.time.as_secs_f64());
+        if changed {
+            repairs.push(h.repair.time.as_secs_f64());
+        }
     }
     let final_model = m.network.model.clone();
     let t = std::time::Instant::now();

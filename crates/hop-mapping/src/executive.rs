@@ -32,6 +32,10 @@ pub struct MappingSetup {
     pub goal: Apex,
     /// Map update options.
     pub map: MapOptions,
+    /// Hand over only onto observed ground when possible (a hopper with a forward scan): among
+    /// the instances whose domain holds the apex, the first by priority whose prepared policy's
+    /// section was observed, else the first.
+    pub observed_handover: bool,
 }
 
 /// The stretch a touchdown at `y` stands for: the section under it, else `half` either side.
@@ -69,6 +73,10 @@ pub struct MappingExecutive {
     pending: Vec<Observation>,
     log: Vec<HopLog>,
     decisions: Vec<Option<Decision>>,
+    /// Per decision: the selected policy's name and the name of the one it prepares.
+    names: Vec<(Option<String>, Option<String>)>,
+    /// Priority of the last instance chosen under the current plan.
+    last_priority: Option<Real>,
 }
 
 impl MappingExecutive {
@@ -85,6 +93,8 @@ impl MappingExecutive {
             pending: Vec::new(),
             log: Vec::new(),
             decisions: Vec::new(),
+            names: Vec::new(),
+            last_priority: None,
         })
     }
 
@@ -106,6 +116,12 @@ impl MappingExecutive {
     /// One entry per apex decided.
     pub fn log(&self) -> &[HopLog] {
         &self.log
+    }
+
+    /// Per decision: the selected policy's name and that of the policy it hands over to (names,
+    /// not ids: ids change with every repair).
+    pub fn names(&self) -> &[(Option<String>, Option<String>)] {
+        &self.names
     }
 
     /// Every decision, in order (`None`: no policy).
@@ -142,6 +158,7 @@ impl MappingExecutive {
                 return log;
             }
         }
+        self.last_priority = None;
         let t = Instant::now();
         let n = &self.network;
         self.plan = hop_planner::plan(
@@ -165,17 +182,63 @@ impl MappingExecutive {
         let plan = self.plan.as_ref()?;
         let n = &self.network;
         let policies = &n.generated.policies;
-        let id = self
+        let holds = |id: &usize| {
+            policies.get(*id).is_some_and(|p| {
+                p.domain_box().is_some_and(|b| b.contains(measured))
+                    && p.domain_contains(&n.model, measured)
+            })
+        };
+        // How many hand-overs along the plan from `id` land on observed ground (at most 2; a
+        // goal instance ends the chain on the ground it stands on).
+        let observed_steps = |id: usize| {
+            let mut steps = 0;
+            let mut at = id;
+            while steps < 2 {
+                let Some(next) = plan.instance(at).and_then(|inst| inst.prepares) else {
+                    return 2;
+                };
+                if !policies
+                    .get(next)
+                    .is_some_and(|p| self.map.is_seen(p.section().span()))
+                {
+                    break;
+                }
+                steps += 1;
+                at = next;
+            }
+            steps
+        };
+        let mut holding = self
             .index
             .candidates(measured.y)
             .iter()
             .copied()
-            .find(|&id| {
-                policies.get(id).is_some_and(|p| {
-                    p.domain_box().is_some_and(|b| b.contains(measured))
-                        && p.domain_contains(&n.model, measured)
-                })
-            })?;
+            .filter(|id| holds(id));
+        let id = if self.setup.observed_handover {
+            // Only instances that make progress along this plan (priority below the last one's),
+            // so that preferring observed ground cannot loop; the best of them by observed steps.
+            let last = self.last_priority.unwrap_or(Real::INFINITY);
+            let progress = |id: &usize| plan.instance(*id).is_some_and(|i| i.priority < last);
+            let first = self
+                .index
+                .candidates(measured.y)
+                .iter()
+                .copied()
+                .find(|id| holds(id));
+            let mut best: Option<(usize, usize)> = None;
+            for id in holding.filter(progress) {
+                let steps = observed_steps(id);
+                if best.is_none_or(|(s, _)| steps > s) {
+                    best = Some((steps, id));
+                }
+                if steps == 2 {
+                    break;
+                }
+            }
+            best.map(|(_, id)| id).or(first)?
+        } else {
+            holding.next()?
+        };
         let instance = plan.instance(id)?;
         let control = policies[id].control(&n.model, measured, &instance.goal)?;
         Some(Decision {
@@ -197,7 +260,15 @@ impl Controller for MappingExecutive {
         let log = self.update(hop);
         self.log.push(log);
         let decision = self.decide_at(measured);
+        let policies = &self.network.generated.policies;
+        let name = |id: usize| policies.get(id).map(|p| p.name().to_string());
+        let next = decision
+            .and_then(|d| self.plan.as_ref()?.instance(d.policy)?.prepares)
+            .and_then(name);
+        self.names
+            .push((decision.and_then(|d| name(d.policy)), next));
         self.decisions.push(decision);
+        self.last_priority = decision.map(|d| d.priority);
         decision.map(|d| Command::with_policy(d.control, d.policy))
     }
 }

@@ -25,11 +25,17 @@ const SLIVER: Real = 1e-9;
 pub struct MapOptions {
     /// A sensed ground height that differs from the map by more than this changes it, m.
     pub tolerance: Real,
+    /// A rest of a map piece shorter than this left beside a correction joins the correction, m
+    /// (it could hold no foothold section of its own; the executive uses the section length).
+    pub min_piece: Real,
 }
 
 impl Default for MapOptions {
     fn default() -> Self {
-        Self { tolerance: 0.05 }
+        Self {
+            tolerance: 0.05,
+            min_piece: 0.0,
+        }
     }
 }
 
@@ -52,6 +58,8 @@ pub struct Map {
     pieces: Vec<PieceSpec>,
     terrain: Terrain,
     options: MapOptions,
+    /// The stretches observed so far, sorted and disjoint.
+    seen: Vec<Interval>,
 }
 
 impl Map {
@@ -59,6 +67,9 @@ impl Map {
     pub fn new(prior: &Terrain, options: MapOptions) -> Result<Self> {
         if !(options.tolerance.is_finite() && options.tolerance >= 0.0) {
             return Err(Error::InvalidTolerance(options.tolerance));
+        }
+        if !(options.min_piece.is_finite() && options.min_piece >= 0.0) {
+            return Err(Error::InvalidTolerance(options.min_piece));
         }
         let pieces: Vec<PieceSpec> = prior
             .pieces()
@@ -74,7 +85,29 @@ impl Map {
             terrain: prior.clone(),
             pieces,
             options,
+            seen: Vec::new(),
         })
+    }
+
+    /// `true` when `[a, b]` lies in what was observed (scans and touchdown footprints).
+    pub fn is_seen(&self, span: Interval) -> bool {
+        let i = self.seen.partition_point(|s| s.hi < span.lo);
+        self.seen
+            .get(i)
+            .is_some_and(|s| s.lo <= span.lo + SLIVER && s.hi >= span.hi - SLIVER)
+    }
+
+    /// Adds `span` to the observed stretches.
+    fn mark_seen(&mut self, span: Interval) {
+        let mut all = std::mem::take(&mut self.seen);
+        all.push(span);
+        all.sort_by(|a, b| a.lo.total_cmp(&b.lo));
+        for s in all {
+            match self.seen.last_mut() {
+                Some(last) if s.lo <= last.hi + SLIVER => last.hi = last.hi.max(s.hi),
+                _ => self.seen.push(s),
+            }
+        }
     }
 
     /// The map as a terrain.
@@ -105,9 +138,13 @@ impl Map {
         let writes: Vec<PieceSpec> = match observation {
             Observation::Touchdown { y, height } => {
                 let span = footprint(*y);
+                self.mark_seen(span);
                 vec![PieceSpec::ground(span.lo, span.hi, *height)]
             }
-            Observation::Scan { pieces, .. } => pieces.clone(),
+            Observation::Scan { span, pieces } => {
+                self.mark_seen(*span);
+                pieces.clone()
+            }
         };
         let mut changes = Vec::new();
         for w in &writes {
@@ -136,11 +173,18 @@ impl Map {
         };
         let mut out = Vec::with_capacity(self.pieces.len() + 2);
         let mut changes = Vec::new();
+        let min_piece = self.options.min_piece;
         for p in &self.pieces {
-            let (a, b) = (p.start.max(lo), p.end.min(hi));
+            let (mut a, mut b) = (p.start.max(lo), p.end.min(hi));
             if b - a <= SLIVER || !differs(p) {
                 out.push(*p);
                 continue;
+            }
+            if a - p.start < min_piece {
+                a = p.start;
+            }
+            if p.end - b < min_piece {
+                b = p.end;
             }
             if a - p.start > SLIVER {
                 out.push(PieceSpec { end: a, ..*p });

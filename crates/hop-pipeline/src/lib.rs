@@ -96,6 +96,8 @@ pub struct MappingRun {
     pub log: Vec<HopLog>,
     /// The executive's decision at every apex.
     pub decisions: Vec<Option<Decision>>,
+    /// Per apex: the selected policy's name and the name of the policy it hands over to.
+    pub names: Vec<(Option<String>, Option<String>)>,
     /// The policies and graph at the end of the run (over the final map).
     pub network: Network,
 }
@@ -239,7 +241,9 @@ impl Prepared {
             goal: s.goal,
             map: MapOptions {
                 tolerance: s.sensing.tolerance,
+                min_piece: s.generation.section_length,
             },
+            observed_handover: s.sensing.sensor.horizon.is_some(),
         };
         let mut executive = MappingExecutive::new(network, self.plan.clone(), setup).ok()?;
         let run = simulate_sensing(
@@ -255,6 +259,7 @@ impl Prepared {
             run,
             log: executive.log().to_vec(),
             decisions: executive.decisions().to_vec(),
+            names: executive.names().to_vec(),
             network: executive.network().clone(),
         })
     }

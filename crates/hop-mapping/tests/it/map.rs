@@ -21,7 +21,14 @@ fn scan(pieces: Vec<PieceSpec>) -> Observation {
 
 #[test]
 fn heights_within_tolerance_change_nothing() {
-    let mut map = Map::new(&flat(), MapOptions { tolerance: 0.05 }).unwrap();
+    let mut map = Map::new(
+        &flat(),
+        MapOptions {
+            tolerance: 0.05,
+            min_piece: 0.0,
+        },
+    )
+    .unwrap();
     let before = map.clone();
     let changes = map.observe(
         &scan(vec![
@@ -74,7 +81,16 @@ fn a_touchdown_rewrites_its_footprint_and_a_scan_its_stretch() {
 
 #[test]
 fn a_bad_tolerance_is_an_error() {
-    assert!(Map::new(&flat(), MapOptions { tolerance: -1.0 }).is_err());
+    assert!(
+        Map::new(
+            &flat(),
+            MapOptions {
+                tolerance: -1.0,
+                ..MapOptions::default()
+            }
+        )
+        .is_err()
+    );
     assert!(
         Map::new(
             &flat(),
