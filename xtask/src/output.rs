@@ -63,6 +63,14 @@ pub fn write_run_outputs(
         start: s.start,
         goal: s.goal,
     };
+    let mut fig = fig;
+    if let Some(m) = &runs.mapping {
+        fig.trajectories.push(Trajectory {
+            label: "mapping",
+            path: &m.run.path,
+            crash: crash_point(&m.run),
+        });
+    }
     write_file(figure, &run_figure(&fig)?, "figure")?;
     if let Some(trace) = trace {
         let instances: Vec<Option<InstanceInfo>> = p
@@ -77,13 +85,54 @@ pub fn write_run_outputs(
                 })
             })
             .collect();
+        let mut listed = vec![("reactive", &runs.reactive), ("open_loop", &runs.open_loop)];
+        if let Some(m) = &runs.mapping {
+            listed.push(("mapping", &m.run));
+        }
         let input = TraceInput {
             scenario: &s.name,
             policies,
             instances: &instances,
-            runs: &[("reactive", &runs.reactive), ("open_loop", &runs.open_loop)],
+            runs: &listed,
         };
-        write_file(trace, &trace_json(&input), "trace")?;
+        let mut json = trace_json(&input);
+        if let Some(m) = &runs.mapping {
+            json = with_mapping_log(&json, m).unwrap_or(json);
+        }
+        write_file(trace, &json, "trace")?;
     }
     Ok(())
+}
+
+/// Adds to the trace's `mapping` run, per apex, what the mapping executive did (docs/trace.md).
+fn with_mapping_log(json: &str, m: &hop_pipeline::MappingRun) -> Option<String> {
+    let mut value: serde_json::Value = serde_json::from_str(json).ok()?;
+    let run = value
+        .get_mut("runs")?
+        .as_array_mut()?
+        .iter_mut()
+        .find(|r| r.get("controller").and_then(|c| c.as_str()) == Some("mapping"))?;
+    let log: Vec<serde_json::Value> = m
+        .log
+        .iter()
+        .map(|h| {
+            let (policy, next) = m.names.get(h.hop).cloned().unwrap_or_default();
+            serde_json::json!({
+                "hop": h.hop,
+                "map_changes": h.map_changes,
+                "regenerated": h.repair.regenerated,
+                "reground": h.repair.reground,
+                "edges_recomputed": h.repair.edges_recomputed,
+                "edges_kept": h.repair.edges_kept,
+                "repair_s": h.repair.time.as_secs_f64(),
+                "replan_s": h.plan_time.as_secs_f64(),
+                "plan_failed": h.plan_failed,
+                "policy_name": policy,
+                "hands_over_to": next,
+            })
+        })
+        .collect();
+    run.as_object_mut()?
+        .insert("mapping".to_string(), serde_json::Value::Array(log));
+    serde_json::to_string_pretty(&value).ok()
 }

@@ -39,7 +39,8 @@ fn heights_within_tolerance_change_nothing() {
         |y| Interval::new(y, y),
     );
     assert!(changes.is_empty());
-    assert_eq!(map, before);
+    assert_eq!(map.pieces(), before.pieces());
+    assert_eq!(map.terrain(), before.terrain());
 }
 
 #[test]
@@ -95,9 +96,35 @@ fn a_bad_tolerance_is_an_error() {
         Map::new(
             &flat(),
             MapOptions {
-                tolerance: f64::NAN
+                tolerance: f64::NAN,
+                ..MapOptions::default()
             }
         )
         .is_err()
     );
+}
+
+#[test]
+fn a_short_rest_joins_the_correction_and_what_was_seen_is_remembered() {
+    let options = MapOptions {
+        tolerance: 0.05,
+        min_piece: 0.25,
+    };
+    let mut map = Map::new(&flat(), options).unwrap();
+    // Seen from y = 0.2: the 0.2 m left of the piece joins the correction; 0.3 m on the right
+    // (more than min_piece) stays.
+    let changes = map.observe(&scan(vec![PieceSpec::ground(0.2, 1.7, 0.3)]), |y| {
+        Interval::new(y, y)
+    });
+    assert_eq!(changes.len(), 1);
+    assert_eq!(changes[0].span, Interval::new(0.0, 1.7));
+    assert_eq!(map.pieces()[0], PieceSpec::ground(0.0, 1.7, 0.3));
+    assert_eq!(map.pieces()[1], PieceSpec::ground(1.7, 2.0, 0.0));
+    assert!(map.is_seen(Interval::new(0.5, 1.0)));
+    assert!(!map.is_seen(Interval::new(1.5, 1.8)));
+    map.observe(&scan(vec![PieceSpec::ground(1.6, 2.0, 0.0)]), |y| {
+        Interval::new(y, y)
+    });
+    assert!(map.is_seen(Interval::new(1.5, 1.8)));
+    assert!(!map.is_seen(Interval::new(0.0, 0.3)));
 }
