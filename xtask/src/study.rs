@@ -114,8 +114,21 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
     let mut outcomes: Vec<[String; 3]> = Vec::new();
     let mut failed = Vec::new();
     for seed in args.first_seed..args.first_seed.saturating_add(args.seeds) {
-        let prepared =
-            hop_pipeline::prepare_seeded(scenario.clone(), seed, &GraphOptions::default(), &|| {})?;
+        let prepared = match hop_pipeline::prepare_seeded(
+            scenario.clone(),
+            seed,
+            &GraphOptions::default(),
+            &|| {},
+        ) {
+            Ok(p) => p,
+            Err(e) => {
+                crate::say!("seed {seed}: {e}");
+                outcomes.push(std::array::from_fn(|_| "no_plan".to_string()));
+                failed.push(seed);
+                bar.inc(1);
+                continue;
+            }
+        };
         let disturbances = hop_sim::Disturbances {
             seed,
             ..scenario.disturbances.clone()
@@ -148,21 +161,23 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
         scenario.sensed_error
     );
     crate::say!(
-        "{:<10} {:>12} {:>8} {:>10} {:>11}",
+        "{:<10} {:>12} {:>8} {:>10} {:>11} {:>8}",
         "controller",
         "reached_goal",
         "crashed",
         "no_policy",
-        "out_of_hops"
+        "out_of_hops",
+        "no_plan"
     );
     for (column, label) in ["reactive", "mapping", "open_loop"].iter().enumerate() {
         let count = |name: &str| outcomes.iter().filter(|o| o[column] == name).count();
         crate::say!(
-            "{label:<10} {:>12} {:>8} {:>10} {:>11}",
+            "{label:<10} {:>12} {:>8} {:>10} {:>11} {:>8}",
             count("reached_goal"),
             count("crashed"),
             count("no_policy"),
-            count("out_of_hops")
+            count("out_of_hops"),
+            count("no_plan")
         );
     }
     if !failed.is_empty() {

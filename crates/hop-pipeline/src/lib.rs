@@ -153,8 +153,9 @@ pub fn prepare_seeded(
 }
 
 /// The sensed terrain with a random error `N(0, sensed_error^2)` added to every ground piece's
-/// height, drawn from `seed` (ChaCha8, its own stream); the sensed terrain itself when
-/// `sensed_error` is 0.
+/// height but the goal's (the goal apex is given in absolute height: a map that moves the goal's
+/// ground would make the goal itself unreachable), drawn from `seed` (ChaCha8, its own stream);
+/// the sensed terrain itself when `sensed_error` is 0.
 pub fn sensed_with_error(scenario: &Scenario, seed: u64) -> Terrain {
     let sd = scenario.sensed_error;
     let Ok(normal) = Normal::new(0.0, sd) else {
@@ -165,16 +166,18 @@ pub fn sensed_with_error(scenario: &Scenario, seed: u64) -> Terrain {
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(11);
+    let goal_piece = scenario.sensed.piece_index_at(scenario.goal.y);
     let pieces: Vec<PieceSpec> = scenario
         .sensed
         .pieces()
         .iter()
-        .map(|p| PieceSpec {
+        .enumerate()
+        .map(|(index, p)| PieceSpec {
             start: p.start,
             end: p.end,
             height: match p.surface {
-                Surface::Ground => p.height + normal.sample(&mut rng),
-                Surface::Hole => p.height,
+                Surface::Ground if Some(index) != goal_piece => p.height + normal.sample(&mut rng),
+                _ => p.height,
             },
             surface: p.surface,
         })
