@@ -1,6 +1,7 @@
 //! Integration tests of scenario loading: defaults, the example, every validation rule, syntax
 //! error positions, and every scenario of the repository.
 
+mod sensing;
 mod syntax;
 mod validation;
 
