@@ -2,10 +2,9 @@
 //!
 //! A policy is a function of its specification (section, kind, level, generation parameters) and
 //! of the terrain it reads. Its exact tests read the terrain only along
-//! - the descent of its domain: from an apex `y` to a touchdown on `[a, b]`, at most
-//!   `d_D = max|R_V| sqrt(2 E_hi / g)` away, so over `[a - d_D, b + d_D]`;
+//! - the descent of its domain: from an apex in its domain box to a touchdown on `[a, b]`;
 //! - the ascent of its goal set and the stance shift: from the liftoff range `[b + dy_lo, a + dy_hi]`
-//!   to an apex at most `d_G = max|yd*| max(1, k_hi) sqrt(2 g E_hi) / g` away;
+//!   to an apex at most `d_G = max|yd*| max(1, k_hi) min|v| / g` away ([`reach`]);
 //!
 //! and there only pieces higher than its own surface matter (every free-space test compares the
 //! arc with heights above the section's virtual surface). So after a change, with `(span, h_max)`
@@ -85,20 +84,20 @@ fn key(s: &Section) -> (u64, u64, u64) {
     (s.start.to_bits(), s.end.to_bits(), s.height.to_bits())
 }
 
-/// The interval of `y` over which `policy`'s exact tests read the terrain.
+/// The interval of `y` over which `policy`'s exact tests read the terrain: its section, the
+/// domain box (every descent starts in it and ends on the section), and the liftoff range widened
+/// by the longest ascent, `max|yd*| s_hi / g` with `s_hi = max(1, k_hi) min|v|` over the touchdown
+/// velocities (a necessary condition of `G_f`, the bound of the goal box, which is terrain-free).
 pub fn reach(policy: &Policy, gravity: Real) -> Interval {
-    let s = policy.section();
-    let energy = policy.energy().hi.max(0.0);
-    let speed_in = policy.speed_in().lo.abs().max(policy.speed_in().hi.abs());
-    let d_domain = speed_in * (2.0 * energy / gravity).sqrt();
-    let mut r = Interval::new(s.start - d_domain, s.end + d_domain);
+    let mut r = policy.section().span();
     if let Some(b) = policy.domain_box() {
         r = r.hull(&b.y);
     }
-    if let Some(liftoff) = policy.liftoff_range() {
+    if let (Some(liftoff), Some(norms)) = (policy.liftoff_range(), policy.touchdowns().norm_range())
+    {
         let speed_out = policy.speed_out().lo.abs().max(policy.speed_out().hi.abs());
-        let s_max = policy.controls().k.hi.max(1.0) * (2.0 * gravity * energy).sqrt();
-        let d_goal = speed_out * s_max / gravity;
+        let s_hi = policy.controls().k.hi.max(1.0) * norms.lo;
+        let d_goal = speed_out * s_hi / gravity;
         r = r.hull(&Interval::new(liftoff.lo - d_goal, liftoff.hi + d_goal));
     }
     if let Some(b) = policy.goal_box() {
