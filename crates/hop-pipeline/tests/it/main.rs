@@ -66,6 +66,14 @@ fn scenario_snapshots() {
     insta::glob!("../../../../scenarios", "*.ron", |path| {
         let (p, runs) = run_file(path);
         let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        // Every mapping scenario of the repository is one the mapping executive must solve.
+        if let Some(m) = &runs.mapping {
+            assert_eq!(
+                m.run.outcome,
+                Outcome::ReachedGoal,
+                "{name}: the mapping executive"
+            );
+        }
         insta::with_settings!({ snapshot_suffix => name, prepend_module_to_snapshot => false }, {
             insta::assert_snapshot!("policy_sequence", summary(&p, &runs));
         });
@@ -158,4 +166,27 @@ fn robust_scenario_reactive_survives_every_seed_open_loop_none() {
         runs[0].reactive.apexes[1].state,
         runs[1].reactive.apexes[1].state
     );
+}
+
+#[test]
+fn the_mapping_executive_sees_the_missed_hole_and_wall_in_time() {
+    let (p, runs) = scenario("hidden");
+    assert!(
+        matches!(runs.reactive.outcome, Outcome::Crashed { .. }),
+        "{:?}",
+        runs.reactive.outcome
+    );
+    let m = runs.mapping.expect("hidden.ron runs the mapping executive");
+    assert_eq!(m.run.outcome, Outcome::ReachedGoal);
+    let changes: usize = m.log.iter().map(|h| h.map_changes).sum();
+    assert!(changes >= 2, "the hole and the wall change the map");
+    // The network the executive ends with is the one built from scratch on its final map.
+    let scratch = hop_mapping::Network::build(
+        m.network.model.clone(),
+        &p.scenario.generation,
+        &GraphOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(scratch.generated.policies, m.network.generated.policies);
+    assert_eq!(scratch.graph.edges(), m.network.graph.edges());
 }
