@@ -79,11 +79,15 @@ fn print_report(p: &Prepared, runs: &Runs) {
         "end z",
         "to goal"
     );
-    for (label, run) in [
+    let mut rows = vec![
         ("ideal", &runs.ideal),
         ("reactive", &runs.reactive),
         ("open_loop", &runs.open_loop),
-    ] {
+    ];
+    if let Some(m) = &runs.mapping {
+        rows.push(("mapping", &m.run));
+    }
+    for (label, run) in rows {
         let (y, z) = end_point(run);
         let goal = s.goal;
         let distance = ((y - goal.y).powi(2) + (z - goal.z).powi(2)).sqrt();
@@ -112,6 +116,70 @@ fn print_report(p: &Prepared, runs: &Runs) {
             );
             crate::say!("{}", table.trim_end());
         }
+    }
+    if let Some(m) = &runs.mapping {
+        print_mapping(p, m);
+    }
+}
+
+/// The mapping executive's work per map change, and a full rebuild on the final map to compare.
+fn print_mapping(p: &Prepared, m: &hop_pipeline::MappingRun) {
+    crate::say!();
+    crate::say!(
+        "{:>4} {:>7} {:>8} {:>12} {:>9} {:>7} {:>9} {:>8}  policy -> hands over to",
+        "hop",
+        "apex y",
+        "changes",
+        "regenerated",
+        "reground",
+        "edges",
+        "repair",
+        "replan"
+    );
+    let mut repairs: Vec<f64> = Vec::new();
+    for (h, apex) in m.log.iter().zip(&m.run.apexes) {
+        let (policy, next) = m.names.get(h.hop).cloned().unwrap_or_default();
+        let changed = h.map_changes > 0;
+        let dash = |v: String| if changed { v } else { "-".to_string() };
+        crate::say!(
+            "{:>4} {:>7.3} {:>8} {:>12} {:>9} {:>7} {:>9} {:>8}  {} -> {}{}",
+            h.hop,
+            apex.state.y,
+            h.map_changes,
+            dash(h.repair.regenerated.to_string()),
+            dash(h.repair.reground.to_string()),
+            dash(h.repair.edges_recomputed.to_string()),
+            dash(seconds(h.repair.time)),
+            dash(seconds(h.plan_time)),
+            policy.as_deref().unwrap_or("none"),
+            next.as_deref().unwrap_or("goal"),
+            if h.plan_failed { "  (plan failed)" } else { "" }
+        );
+        if changed {
+            repairs.push(h.repair.time.as_secs_f64());
+        }
+    }
+    let final_model = m.network.model.clone();
+    let t = std::time::Instant::now();
+    let scratch =
+        hop_mapping::Network::build(final_model, &p.scenario.generation, &p.graph_options);
+    let full = t.elapsed();
+    repairs.sort_by(f64::total_cmp);
+    let same = scratch
+        .as_ref()
+        .is_ok_and(|s| s.graph.edges() == m.network.graph.edges());
+    if let (Some(max), false) = (repairs.last(), repairs.is_empty()) {
+        let median = repairs[repairs.len() / 2];
+        crate::say!(
+            "map changes: {}; repair median {:.1} ms, max {:.1} ms; full rebuild on the final map {:.1} ms (median repair / rebuild = {:.3}); repaired graph equals the rebuild: {same}",
+            repairs.len(),
+            1e3 * median,
+            1e3 * max,
+            1e3 * full.as_secs_f64(),
+            median / full.as_secs_f64()
+        );
+    } else {
+        crate::say!("map changes: none");
     }
 }
 

@@ -33,6 +33,9 @@ pub struct Args {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.file)?;
     check_study_steps(&scenario, args.seeds)?;
+    if scenario.sensed_error > 0.0 || scenario.controller == hop_scenario::ControllerKind::Mapping {
+        return map_study(args, scenario);
+    }
     let bar = progress_bar(policy_estimate(&scenario), "prepares graph");
     let prepared = prepare(scenario, &GraphOptions::default(), &|| bar.inc(1))?;
     bar.finish_and_clear();
@@ -157,4 +160,83 @@ fn slip_summary(policies: &[hop_regions::Policy], runs: &[hop_pipeline::StudyRun
         quantiles(landed.iter().copied().filter(|&d| d > 0.0).collect()),
         quantiles(ahead.iter().map(|a| a.abs()).collect()),
     );
+}
+
+/// A new sensed map per seed (when the scenario has `sensed_error`), prepared from scratch, then
+/// the reactive, mapping and open-loop runs with that seed's disturbances.
+fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()> {
+    let bar = indicatif::ProgressBar::new(args.seeds);
+    let mut outcomes: Vec<[String; 3]> = Vec::new();
+    let mut failed = Vec::new();
+    for seed in args.first_seed..args.first_seed.saturating_add(args.seeds) {
+        let prepared = match hop_pipeline::prepare_seeded(
+            scenario.clone(),
+            seed,
+            &GraphOptions::default(),
+            &|| {},
+        ) {
+            Ok(p) => p,
+            Err(e) => {
+                crate::say!("seed {seed}: {e}");
+                outcomes.push(std::array::from_fn(|_| "no_plan".to_string()));
+                failed.push(seed);
+                bar.inc(1);
+                continue;
+            }
+        };
+        let disturbances = hop_sim::Disturbances {
+            seed,
+            ..scenario.disturbances.clone()
+        };
+        let runs = prepared.simulate_with(&disturbances);
+        let mapping = runs
+            .mapping
+            .as_ref()
+            .map_or("none".to_string(), |m| m.run.outcome.name().to_string());
+        if runs
+            .mapping
+            .as_ref()
+            .is_some_and(|m| !m.run.outcome.is_success())
+        {
+            failed.push(seed);
+        }
+        outcomes.push([
+            runs.reactive.outcome.name().to_string(),
+            mapping,
+            runs.open_loop.outcome.name().to_string(),
+        ]);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    crate::say!(
+        "scenario {}: {} seeds from {}, a new sensed map per seed (height error sd {} m)",
+        scenario.name,
+        outcomes.len(),
+        args.first_seed,
+        scenario.sensed_error
+    );
+    crate::say!(
+        "{:<10} {:>12} {:>8} {:>10} {:>11} {:>8}",
+        "controller",
+        "reached_goal",
+        "crashed",
+        "no_policy",
+        "out_of_hops",
+        "no_plan"
+    );
+    for (column, label) in ["reactive", "mapping", "open_loop"].iter().enumerate() {
+        let count = |name: &str| outcomes.iter().filter(|o| o[column] == name).count();
+        crate::say!(
+            "{label:<10} {:>12} {:>8} {:>10} {:>11} {:>8}",
+            count("reached_goal"),
+            count("crashed"),
+            count("no_policy"),
+            count("out_of_hops"),
+            count("no_plan")
+        );
+    }
+    if !failed.is_empty() {
+        crate::say!("mapping failed on seeds {failed:?}");
+    }
+    Ok(())
 }

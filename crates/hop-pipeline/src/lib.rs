@@ -16,13 +16,18 @@ use hop_dynamics::Control;
 use hop_dynamics::Interval;
 use hop_executive::{Decision, Executive, OpenLoop, SlipGait, SlipOpenLoop};
 use hop_graph::{GraphOptions, PreparesGraph};
+use hop_mapping::{HopLog, MapOptions, MappingExecutive, MappingSetup, Network};
 use hop_planner::Plan;
 use hop_regions::{Generated, GenerationParams, Model};
+use hop_scenario::ControllerKind;
 use hop_scenario::Scenario;
-use hop_sim::{Disturbances, Plant, Run, simulate, simulate_plant};
+use hop_sim::{Disturbances, Plant, Run, simulate, simulate_plant, simulate_sensing};
 use hop_slip::DerivedLimits;
 use hop_slip::SlipControl;
-use hop_terrain::Terrain;
+use hop_terrain::{PieceSpec, Surface, Terrain};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
 
 /// What can stop a scenario from running. Each variant prints its cause once, in its own
 /// message, and has no separate `source` (so that `{:#}` chains do not print it twice).
@@ -81,6 +86,8 @@ pub struct Prepared {
     pub plan: Plan,
     /// Time of each stage so far.
     pub timings: Timings,
+    /// The graph options it was built with (the mapping executive repairs with the same).
+    pub graph_options: GraphOptions,
 }
 
 /// The three simulated runs.
@@ -94,6 +101,23 @@ pub struct Runs {
     pub reactive_decisions: Vec<Option<Decision>>,
     /// The ideal run's controls replayed on the actual terrain under the disturbances.
     pub open_loop: Run,
+    /// The mapping executive's run (when the scenario's controller is `Mapping`).
+    pub mapping: Option<MappingRun>,
+}
+
+/// A run of the mapping executive and what it did at every apex.
+#[derive(Debug, Clone)]
+pub struct MappingRun {
+    /// The run.
+    pub run: Run,
+    /// Per apex: map changes, repair, replanning.
+    pub log: Vec<HopLog>,
+    /// The executive's decision at every apex.
+    pub decisions: Vec<Option<Decision>>,
+    /// Per apex: the selected policy's name and the name of the policy it hands over to.
+    pub names: Vec<(Option<String>, Option<String>)>,
+    /// The policies and graph at the end of the run (over the final map).
+    pub network: Network,
 }
 
 /// Generates the policies, builds the graph and plans. `progress` is called once per policy
@@ -141,7 +165,53 @@ pub fn prepare(
         graph,
         plan,
         timings,
+        graph_options: *graph_options,
     })
+}
+
+/// [`prepare`] over the sensed terrain with the scenario's random height error drawn from
+/// `seed` (see [`sensed_with_error`]).
+pub fn prepare_seeded(
+    mut scenario: Scenario,
+    seed: u64,
+    graph_options: &GraphOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Prepared> {
+    scenario.sensed = sensed_with_error(&scenario, seed);
+    prepare(scenario, graph_options, progress)
+}
+
+/// The sensed terrain with a random error `N(0, sensed_error^2)` added to every ground piece's
+/// height but the goal's (the goal apex is given in absolute height: a map that moves the goal's
+/// ground would make the goal itself unreachable), drawn from `seed` (ChaCha8, its own stream);
+/// the sensed terrain itself when `sensed_error` is 0.
+pub fn sensed_with_error(scenario: &Scenario, seed: u64) -> Terrain {
+    let sd = scenario.sensed_error;
+    let Ok(normal) = Normal::new(0.0, sd) else {
+        return scenario.sensed.clone();
+    };
+    if !(sd > 0.0) {
+        return scenario.sensed.clone();
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(11);
+    let goal_piece = scenario.sensed.piece_index_at(scenario.goal.y);
+    let pieces: Vec<PieceSpec> = scenario
+        .sensed
+        .pieces()
+        .iter()
+        .enumerate()
+        .map(|(index, p)| PieceSpec {
+            start: p.start,
+            end: p.end,
+            height: match p.surface {
+                Surface::Ground if Some(index) != goal_piece => p.height + normal.sample(&mut rng),
+                _ => p.height,
+            },
+            surface: p.surface,
+        })
+        .collect();
+    Terrain::new(&pieces).unwrap_or_else(|_| scenario.sensed.clone())
 }
 
 impl Prepared {
@@ -159,12 +229,55 @@ impl Prepared {
         let ideal = self.ideal_run();
         let (reactive, reactive_decisions) = self.reactive_run(&s.actual, disturbances);
         let open_loop = self.open_loop_run(&OpenPlan::of(&ideal), disturbances);
+        let mapping = (s.controller == ControllerKind::Mapping)
+            .then(|| self.mapping_run(disturbances))
+            .flatten();
         Runs {
             ideal,
             reactive,
             reactive_decisions,
             open_loop,
+            mapping,
         }
+    }
+
+    /// The mapping executive on the actual terrain, sensing as the scenario says; `None` when its
+    /// map options are invalid (validation rules them out).
+    pub fn mapping_run(&self, disturbances: &Disturbances) -> Option<MappingRun> {
+        let s = &self.scenario;
+        let network = Network {
+            model: self.model.clone(),
+            generated: self.generated.clone(),
+            graph: self.graph.clone(),
+        };
+        let setup = MappingSetup {
+            generation: s.generation.clone(),
+            graph: self.graph_options,
+            planner: s.planner,
+            goal: s.goal,
+            map: MapOptions {
+                tolerance: s.sensing.tolerance,
+                min_piece: s.generation.section_length,
+            },
+            observed_handover: s.sensing.sensor.horizon.is_some(),
+        };
+        let mut executive = MappingExecutive::new(network, self.plan.clone(), setup).ok()?;
+        let run = simulate_sensing(
+            &s.params,
+            &s.actual,
+            s.start,
+            &mut executive,
+            disturbances,
+            &s.sim,
+            &s.sensing.sensor,
+        );
+        Some(MappingRun {
+            run,
+            log: executive.log().to_vec(),
+            decisions: executive.decisions().to_vec(),
+            names: executive.names().to_vec(),
+            network: executive.network().clone(),
+        })
     }
 
     /// The reactive controller on the planner's own world: sensed terrain, no disturbance.

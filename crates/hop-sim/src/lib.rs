@@ -20,6 +20,7 @@ mod flight;
 mod plant;
 mod random;
 mod run;
+mod sensing;
 mod sim;
 mod slip;
 
@@ -32,4 +33,5 @@ pub use flight::{MAX_FLIGHT_STEPS, PATH_SAMPLE_INTERVAL};
 pub use plant::Plant;
 pub use random::WindForce;
 pub use run::{ApexRecord, CrashCause, Outcome, Run, SlipRecord};
-pub use sim::{simulate, simulate_plant};
+pub use sensing::{Observation, Sensing};
+pub use sim::{simulate, simulate_plant, simulate_sensing};

@@ -42,6 +42,24 @@ fn summary(p: &Prepared, runs: &Runs) -> String {
         "reactive policies: {}\n",
         selected_names(&p.generated, &runs.reactive).join(" ")
     );
+    if let Some(m) = &runs.mapping {
+        let end = m.run.final_apex().map(|a| a.state).unwrap_or_default();
+        let changed: Vec<String> = m
+            .log
+            .iter()
+            .filter(|h| h.map_changes > 0)
+            .map(|h| format!("{}:{}", h.hop, h.repair.regenerated))
+            .collect();
+        out += &format!(
+            "mapping: {} after {} hops, last apex ({:.2}, {:.2}, {:.2})\nmap changes at hops (hop:regenerated): {}\n",
+            m.run.outcome.name(),
+            m.run.hops(),
+            end.y,
+            end.z,
+            end.yd,
+            changed.join(" ")
+        );
+    }
     out
 }
 
@@ -54,6 +72,14 @@ fn scenario_snapshots() {
             return;
         }
         let (p, runs) = run_file(path);
+        // Every mapping scenario of the repository is one the mapping executive must solve.
+        if let Some(m) = &runs.mapping {
+            assert_eq!(
+                m.run.outcome,
+                Outcome::ReachedGoal,
+                "{name}: the mapping executive"
+            );
+        }
         insta::with_settings!({ snapshot_suffix => name, prepend_module_to_snapshot => false }, {
             insta::assert_snapshot!("policy_sequence", summary(&p, &runs));
         });
@@ -173,4 +199,27 @@ fn slip_scenarios_reach_the_goal_and_disturbed_open_loop_crashes() {
         "fig8-slip open loop {}",
         runs.open_loop.outcome
     );
+}
+
+#[test]
+fn the_mapping_executive_sees_the_missed_hole_and_wall_in_time() {
+    let (p, runs) = scenario("hidden");
+    assert!(
+        matches!(runs.reactive.outcome, Outcome::Crashed { .. }),
+        "{:?}",
+        runs.reactive.outcome
+    );
+    let m = runs.mapping.expect("hidden.ron runs the mapping executive");
+    assert_eq!(m.run.outcome, Outcome::ReachedGoal);
+    let changes: usize = m.log.iter().map(|h| h.map_changes).sum();
+    assert!(changes >= 2, "the hole and the wall change the map");
+    // The network the executive ends with is the one built from scratch on its final map.
+    let scratch = hop_mapping::Network::build(
+        m.network.model.clone(),
+        &p.scenario.generation,
+        &GraphOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(scratch.generated.policies, m.network.generated.policies);
+    assert_eq!(scratch.graph.edges(), m.network.graph.edges());
 }

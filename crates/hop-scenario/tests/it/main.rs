@@ -4,6 +4,7 @@
 mod fuzz;
 mod gate;
 mod generated;
+mod sensing;
 mod syntax;
 mod validation;
 

@@ -7,4 +7,5 @@ mod flight;
 mod outcomes;
 mod reproducibility;
 mod slip;
+mod sensing;
 mod wind;
