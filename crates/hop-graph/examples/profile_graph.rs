@@ -29,11 +29,24 @@ fn main() {
     } else {
         build(&model, &policies, &options, &|| {})
     };
+    let elapsed = t.elapsed().as_secs_f64();
+    // A checksum of every edge's bits: an optimisation that keeps it keeps the graph bit for bit.
+    let checksum = graph.edges().iter().fold(0xcbf2_9ce4_8422_2325u64, |h, e| {
+        [
+            e.from as u64,
+            e.to as u64,
+            e.witness.y.to_bits(),
+            e.witness.z.to_bits(),
+            e.witness.yd.to_bits(),
+            e.depth.to_bits(),
+        ]
+        .iter()
+        .fold(h, |h, &x| (h ^ x).wrapping_mul(0x0100_0000_01b3))
+    });
     println!(
-        "{} policies, {} edges in {:.3} s: {:?}",
+        "{} policies, {} edges in {elapsed:.3} s (edge checksum {checksum:016x}): {:?}",
         policies.len(),
         graph.edges().len(),
-        t.elapsed().as_secs_f64(),
         graph.stats()
     );
 }

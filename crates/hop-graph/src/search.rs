@@ -183,13 +183,16 @@ impl GoalGrid {
                 }
             }
         }
-        let mut prefix = vec![0u32; (n + 1) * (n + 1)];
-        for a in 0..n {
-            for c in 0..n {
-                prefix[(a + 1) * (n + 1) + c + 1] = u32::from(marks[a * n + c])
-                    + prefix[a * (n + 1) + c + 1]
-                    + prefix[(a + 1) * (n + 1) + c]
-                    - prefix[a * (n + 1) + c];
+        // prefix[a + 1][c + 1] = prefix[a][c + 1] + (marks of row a up to column c), row by row.
+        let w = n + 1;
+        let mut prefix = vec![0u32; w * w];
+        for (a, row) in marks.chunks_exact(n).enumerate() {
+            let (done, rest) = prefix.split_at_mut((a + 1) * w);
+            let above = &done[a * w + 1..(a + 1) * w];
+            let mut running = 0u32;
+            for ((out, &up), &mark) in rest[1..w].iter_mut().zip(above).zip(row) {
+                running += u32::from(mark);
+                *out = up + running;
             }
         }
         grid.prefix = prefix;
@@ -599,7 +602,8 @@ pub fn witness(
     };
     // Depth first, the more promising half first; a rectangle is dropped when its bound is
     // within the tolerance of the best node found so far.
-    let mut stack = vec![top];
+    let mut stack = Vec::with_capacity(64);
+    stack.push(top);
     let mut best: Option<(Witness, usize)> = None;
     while let Some(Pending { bound, rect }) = stack.pop() {
         if best.is_some_and(|(b, _)| bound <= b.depth + DEPTH_TOLERANCE) {
@@ -625,9 +629,16 @@ pub fn witness(
             rect_bound(grid, &bounds, &times, half).map(|bound| Pending { bound, rect: half })
         });
         match (first, second) {
-            (Some(x), Some(y)) if x.bound > y.bound => stack.extend([y, x]),
-            (Some(x), Some(y)) => stack.extend([x, y]),
-            (x, y) => stack.extend(x.or(y)),
+            (Some(x), Some(y)) if x.bound > y.bound => {
+                stack.push(y);
+                stack.push(x);
+            }
+            (Some(x), Some(y)) => {
+                stack.push(x);
+                stack.push(y);
+            }
+            (Some(x), None) | (None, Some(x)) => stack.push(x),
+            (None, None) => {}
         }
     }
     let (found, _) = best?;
@@ -643,11 +654,26 @@ pub fn witness(
     if options.refine == 0 || cell.is_none_or(|b| b <= found.depth + DEPTH_TOLERANCE) {
         return Some(found);
     }
+    // The travel time of each refinement row, computed once (the candidates of a column share it).
+    let m = options.refine;
+    let mut row_times = [0.0; REFINE_ROWS];
+    let row_times: &[Real] = if m <= REFINE_ROWS {
+        for (c, t) in row_times.iter_mut().enumerate().take(m) {
+            *t = bounds.travel_time(refinement_z(&found, d_z, m, c));
+        }
+        &row_times[..m]
+    } else {
+        &[]
+    };
     let mut candidates: Vec<(Real, usize, Real, Real)> = refinement(grid, &found, options)
         .enumerate()
         .filter_map(|(index, (yd, z))| {
             work.bounded += 1;
-            let bound = bounds.depth_bound(Interval::new(yd, yd), Interval::new(z, z))?;
+            let (yd_range, z_range) = (Interval::new(yd, yd), Interval::new(z, z));
+            let bound = match row_times.get(index % m.max(1)) {
+                Some(&t) => bounds.depth_bound_with(yd_range, z_range, (t, t)),
+                None => bounds.depth_bound(yd_range, z_range),
+            }?;
             (bound > found.depth + DEPTH_TOLERANCE).then_some((bound, index, yd, z))
         })
         .collect();
@@ -685,11 +711,21 @@ fn refinement(
 ) -> impl Iterator<Item = (Real, Real)> {
     let m = options.refine;
     let (d_yd, d_z) = grid.cell();
-    let (yd0, z0) = (found.state.yd, found.state.z);
+    let yd0 = found.state.yd;
+    let found = *found;
     (0..m).flat_map(move |a| {
         let yd = yd0 + d_yd * ((a as Real + 0.5) / m as Real - 0.5);
-        (0..m).map(move |c| (yd, z0 + d_z * ((c as Real + 0.5) / m as Real - 0.5)))
+        (0..m).map(move |c| (yd, refinement_z(&found, d_z, m, c)))
     })
+}
+
+/// The most refinement rows whose travel times the fast search tabulates on the stack.
+const REFINE_ROWS: usize = 16;
+
+/// `z*` of refinement row `c` of `m` around `found` (grid spacing `d_z`).
+#[inline]
+fn refinement_z(found: &Witness, d_z: Real, m: usize, c: usize) -> Real {
+    found.state.z + d_z * ((c as Real + 0.5) / m as Real - 0.5)
 }
 
 /// The exhaustive reference: every node of `from`'s grid inside `to`'s domain box scored by
