@@ -136,6 +136,9 @@ pub struct GoalGrid {
     prefix: Vec<u32>,
     /// The travel times `T(z*)` of the grid's rows, per target surface height (its bits).
     times: RefCell<Vec<(u64, Rc<[Real]>)>>,
+    /// `Policy::goal_velocity_contains` of each node once computed (0 not yet, 1 no, 2 yes): it
+    /// depends on the node only, and the searches towards every target score the same nodes.
+    velocity: RefCell<Vec<u8>>,
 }
 
 impl GoalGrid {
@@ -166,6 +169,7 @@ impl GoalGrid {
                 .collect(),
             prefix: Vec::new(),
             times: RefCell::new(Vec::new()),
+            velocity: RefCell::new(vec![0; n * n]),
         };
         let mut marks = vec![false; n * n];
         let all = Rect {
@@ -248,6 +252,33 @@ impl GoalGrid {
                 }
             }
         }
+    }
+
+    /// `policy.goal_contains(model, x)` for `x` the candidate of node `(a, c)` (`x.yd`, `x.z` the
+    /// node's), `policy` the grid's: the velocity part (`goal_velocity_contains`, which depends on
+    /// the node only) remembered, the position part (`goal_position_contains`) computed.
+    fn goal_contains_at(
+        &self,
+        model: &Model,
+        policy: &Policy,
+        a: usize,
+        c: usize,
+        x: &Apex,
+    ) -> bool {
+        let index = a * self.n + c;
+        let known = self.velocity.borrow().get(index).copied();
+        let velocity = match known {
+            Some(2) => true,
+            Some(1) => false,
+            _ => {
+                let inside = policy.goal_velocity_contains(model, x.yd, x.z);
+                if let Some(v) = self.velocity.borrow_mut().get_mut(index) {
+                    *v = 1 + u8::from(inside);
+                }
+                inside
+            }
+        };
+        velocity && policy.goal_position_contains(model, x)
     }
 
     /// Node `(a, c)`: the centre of cell `a` in `yd*` and cell `c` in `z*`.
@@ -357,10 +388,26 @@ fn candidate(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Op
 /// If the score changes, [`depth_bound`] must stay an upper bound of it (the fast search prunes
 /// with that bound; the test against the reference catches a bound that is not one).
 pub fn try_node(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Option<Witness> {
+    try_node_with(model, from, to, yd, z, &mut |x| {
+        from.goal_contains(model, x)
+    })
+}
+
+/// [`try_node`] with the test `x in G_f(from)` given: `goal` must answer exactly
+/// `from.goal_contains(model, x)` (the fast search passes one that remembers the velocity part
+/// per node, [`GoalGrid::goal_contains_at`]).
+fn try_node_with(
+    model: &Model,
+    from: &Policy,
+    to: &Policy,
+    yd: Real,
+    z: Real,
+    goal: &mut dyn FnMut(&Apex) -> bool,
+) -> Option<Witness> {
     let x = candidate(model, from, to, yd, z)?;
     // A witness on the boundary of D(to) (depth 0, e.g. the slice yd* = 0 where a forward goal
     // set meets a backward domain) has no volume around it: no safe hand-over, no edge.
-    (to.domain_contains(model, &x) && from.goal_contains(model, &x))
+    (to.domain_contains(model, &x) && goal(&x))
         .then(|| Witness {
             state: x,
             depth: to.safety_depth(model, &x),
@@ -616,8 +663,10 @@ pub fn witness(
                 continue;
             }
             work.exact_tests += 1;
-            if let Some(w) = try_node(model, from, to, yd, z) {
-                let index = rect.a0 * grid.n + rect.c0;
+            let (a, c) = (rect.a0, rect.c0);
+            let mut goal = |x: &Apex| grid.goal_contains_at(model, from, a, c, x);
+            if let Some(w) = try_node_with(model, from, to, yd, z, &mut goal) {
+                let index = a * grid.n + c;
                 if beats(&w, index, &best) {
                     best = Some((w, index));
                 }
@@ -665,18 +714,43 @@ pub fn witness(
     } else {
         &[]
     };
-    let mut candidates: Vec<(Real, usize, Real, Real)> = refinement(grid, &found, options)
-        .enumerate()
-        .filter_map(|(index, (yd, z))| {
-            work.bounded += 1;
-            let (yd_range, z_range) = (Interval::new(yd, yd), Interval::new(z, z));
-            let bound = match row_times.get(index % m.max(1)) {
-                Some(&t) => bounds.depth_bound_with(yd_range, z_range, (t, t)),
-                None => bounds.depth_bound(yd_range, z_range),
-            }?;
-            (bound > found.depth + DEPTH_TOLERANCE).then_some((bound, index, yd, z))
-        })
-        .collect();
+    let promising = |bound: Option<Real>| bound.filter(|&b| b > found.depth + DEPTH_TOLERANCE);
+    let mut candidates: Vec<(Real, usize, Real, Real)> = Vec::with_capacity(m * m);
+    let mut column = usize::MAX;
+    let mut column_alive = true;
+    for (index, (yd, z)) in refinement(grid, &found, options).enumerate() {
+        let row = index % m.max(1);
+        // A column (one yd*, every row) whose bound promises nothing deeper holds no candidate
+        // (the bound over a range is at least the bound at each of its points).
+        if let (Some(&t_first), Some(&t_last)) = (row_times.first(), row_times.last()) {
+            if index / m.max(1) != column {
+                column = index / m.max(1);
+                work.bounded += 1;
+                let z_range = Interval::new(
+                    refinement_z(&found, d_z, m, 0),
+                    refinement_z(&found, d_z, m, m - 1),
+                );
+                column_alive = promising(bounds.depth_bound_with(
+                    Interval::new(yd, yd),
+                    z_range,
+                    (t_first, t_last),
+                ))
+                .is_some();
+            }
+            if !column_alive {
+                continue;
+            }
+        }
+        work.bounded += 1;
+        let (yd_range, z_range) = (Interval::new(yd, yd), Interval::new(z, z));
+        let bound = match row_times.get(row) {
+            Some(&t) => bounds.depth_bound_with(yd_range, z_range, (t, t)),
+            None => bounds.depth_bound(yd_range, z_range),
+        };
+        if let Some(bound) = promising(bound) {
+            candidates.push((bound, index, yd, z));
+        }
+    }
     candidates.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     let mut top: Option<(Witness, usize)> = None;
     for (bound, index, yd, z) in candidates {

@@ -343,6 +343,24 @@ impl Policy {
             .is_some_and(|v| self.velocity_feasible(v))
     }
 
+    /// The rest of `x in G_f` beside [`Policy::goal_velocity_contains`]: `x` finite, its liftoff
+    /// point in the liftoff range, the stance shift and the rising arc free, so that
+    /// `goal_contains(x) == goal_velocity_contains(x.yd, x.z) && goal_position_contains(x)`.
+    pub fn goal_position_contains(&self, model: &Model, x: &Apex) -> bool {
+        if !x.is_finite() {
+            return false;
+        }
+        let params = model.params();
+        let Some(liftoff_v) = liftoff_velocity(params, x, self.surface_height) else {
+            return false;
+        };
+        let liftoff_y = liftoff_position(params, x, liftoff_v);
+        let surface = model.surface();
+        self.liftoff.contains(liftoff_y)
+            && self.stance_shift_is_free(surface, liftoff_y)
+            && surface.arc_is_free(x.y, x.z, -x.yd, self.surface_height, model.gravity())
+    }
+
     /// A signed margin of the velocity part of `G_f` at the liftoff velocity `v' = (yd*, s)`:
     /// `>= 0` exactly when `v'` is reached from every touchdown velocity of `D` within `U`
     /// (what [`Policy::goal_velocity_contains`] tests, without the speed range), and 1-Lipschitz

@@ -308,3 +308,33 @@ fn from_edges_sorts_and_indexes() {
     let rebuilt = PreparesGraph::from_edges(w.policies.len(), edges, stats);
     assert_eq!(rebuilt, w.graph);
 }
+
+/// The fast search splits the goal test into its velocity part (remembered per node) and the
+/// rest: `goal_contains == goal_velocity_contains && goal_position_contains` at states sampled
+/// around every goal box, members and non-members both found.
+#[test]
+fn the_goal_test_splits_into_velocity_and_position_parts() {
+    let w = e2e();
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let (mut inside, mut outside) = (0, 0);
+    for p in &w.policies {
+        let Some(b) = p.goal_box() else { continue };
+        let around = grown(&b, 0.2);
+        for _ in 0..50 {
+            let x = uniform(&around, &mut rng);
+            let whole = p.goal_contains(&w.model, &x);
+            let parts = p.goal_velocity_contains(&w.model, x.yd, x.z)
+                && p.goal_position_contains(&w.model, &x);
+            assert_eq!(whole, parts, "policy {} at {x:?}", p.id());
+            if whole {
+                inside += 1;
+            } else {
+                outside += 1;
+            }
+        }
+    }
+    assert!(
+        inside > 100 && outside > 100,
+        "{inside} members, {outside} non-members"
+    );
+}
