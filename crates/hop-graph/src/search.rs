@@ -13,6 +13,9 @@
 //! ```
 //! The candidate of a node `(yd*, z*)` is the `y*` that centres the touchdown on `j` (clamped into
 //! both intervals); [`try_node`] scores it: both exact membership tests, then its safety depth.
+//! The fast search scores grid nodes through the same function with the goal test split
+//! (`goal_velocity_contains`, a function of the node only, remembered in the source's
+//! [`GoalGrid`]; `goal_position_contains` computed), which answers exactly `goal_contains`.
 //!
 //! **The nodes.** Each policy `i` has an `n x n` grid of `(yd*, z*)` nodes (cell centres) over its
 //! goal box, [`GoalGrid`]; a node whose liftoff velocity is infeasible from some state of `D(i)`
