@@ -13,6 +13,9 @@
 //! ```
 //! The candidate of a node `(yd*, z*)` is the `y*` that centres the touchdown on `j` (clamped into
 //! both intervals); [`try_node`] scores it: both exact membership tests, then its safety depth.
+//! The fast search scores grid nodes through the same function with the goal test split
+//! (`goal_velocity_contains`, a function of the node only, remembered in the source's
+//! [`GoalGrid`]; `goal_position_contains` computed), which answers exactly `goal_contains`.
 //!
 //! **The nodes.** Each policy `i` has an `n x n` grid of `(yd*, z*)` nodes (cell centres) over its
 //! goal box, [`GoalGrid`]; a node whose liftoff velocity is infeasible from some state of `D(i)`
@@ -136,6 +139,9 @@ pub struct GoalGrid {
     prefix: Vec<u32>,
     /// The travel times `T(z*)` of the grid's rows, per target surface height (its bits).
     times: RefCell<Vec<(u64, Rc<[Real]>)>>,
+    /// `Policy::goal_velocity_contains` of each node once computed (0 not yet, 1 no, 2 yes): it
+    /// depends on the node only, and the searches towards every target score the same nodes.
+    velocity: RefCell<Vec<u8>>,
 }
 
 impl GoalGrid {
@@ -166,6 +172,7 @@ impl GoalGrid {
                 .collect(),
             prefix: Vec::new(),
             times: RefCell::new(Vec::new()),
+            velocity: RefCell::new(vec![0; n * n]),
         };
         let mut marks = vec![false; n * n];
         let all = Rect {
@@ -183,13 +190,16 @@ impl GoalGrid {
                 }
             }
         }
-        let mut prefix = vec![0u32; (n + 1) * (n + 1)];
-        for a in 0..n {
-            for c in 0..n {
-                prefix[(a + 1) * (n + 1) + c + 1] = u32::from(marks[a * n + c])
-                    + prefix[a * (n + 1) + c + 1]
-                    + prefix[(a + 1) * (n + 1) + c]
-                    - prefix[a * (n + 1) + c];
+        // prefix[a + 1][c + 1] = prefix[a][c + 1] + (marks of row a up to column c), row by row.
+        let w = n + 1;
+        let mut prefix = vec![0u32; w * w];
+        for (a, row) in marks.chunks_exact(n).enumerate() {
+            let (done, rest) = prefix.split_at_mut((a + 1) * w);
+            let above = &done[a * w + 1..(a + 1) * w];
+            let mut running = 0u32;
+            for ((out, &up), &mark) in rest[1..w].iter_mut().zip(above).zip(row) {
+                running += u32::from(mark);
+                *out = up + running;
             }
         }
         grid.prefix = prefix;
@@ -245,6 +255,33 @@ impl GoalGrid {
                 }
             }
         }
+    }
+
+    /// `policy.goal_contains(model, x)` for `x` the candidate of node `(a, c)` (`x.yd`, `x.z` the
+    /// node's), `policy` the grid's: the velocity part (`goal_velocity_contains`, which depends on
+    /// the node only) remembered, the position part (`goal_position_contains`) computed.
+    fn goal_contains_at(
+        &self,
+        model: &Model,
+        policy: &Policy,
+        a: usize,
+        c: usize,
+        x: &Apex,
+    ) -> bool {
+        let index = a * self.n + c;
+        let known = self.velocity.borrow().get(index).copied();
+        let velocity = match known {
+            Some(2) => true,
+            Some(1) => false,
+            _ => {
+                let inside = policy.goal_velocity_contains(model, x.yd, x.z);
+                if let Some(v) = self.velocity.borrow_mut().get_mut(index) {
+                    *v = 1 + u8::from(inside);
+                }
+                inside
+            }
+        };
+        velocity && policy.goal_position_contains(model, x)
     }
 
     /// Node `(a, c)`: the centre of cell `a` in `yd*` and cell `c` in `z*`.
@@ -354,10 +391,26 @@ fn candidate(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Op
 /// If the score changes, [`depth_bound`] must stay an upper bound of it (the fast search prunes
 /// with that bound; the test against the reference catches a bound that is not one).
 pub fn try_node(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Option<Witness> {
+    try_node_with(model, from, to, yd, z, &mut |x| {
+        from.goal_contains(model, x)
+    })
+}
+
+/// [`try_node`] with the test `x in G_f(from)` given: `goal` must answer exactly
+/// `from.goal_contains(model, x)` (the fast search passes one that remembers the velocity part
+/// per node, [`GoalGrid::goal_contains_at`]).
+fn try_node_with(
+    model: &Model,
+    from: &Policy,
+    to: &Policy,
+    yd: Real,
+    z: Real,
+    goal: &mut dyn FnMut(&Apex) -> bool,
+) -> Option<Witness> {
     let x = candidate(model, from, to, yd, z)?;
     // A witness on the boundary of D(to) (depth 0, e.g. the slice yd* = 0 where a forward goal
     // set meets a backward domain) has no volume around it: no safe hand-over, no edge.
-    (to.domain_contains(model, &x) && from.goal_contains(model, &x))
+    (to.domain_contains(model, &x) && goal(&x))
         .then(|| Witness {
             state: x,
             depth: to.safety_depth(model, &x),
@@ -599,7 +652,8 @@ pub fn witness(
     };
     // Depth first, the more promising half first; a rectangle is dropped when its bound is
     // within the tolerance of the best node found so far.
-    let mut stack = vec![top];
+    let mut stack = Vec::with_capacity(64);
+    stack.push(top);
     let mut best: Option<(Witness, usize)> = None;
     while let Some(Pending { bound, rect }) = stack.pop() {
         if best.is_some_and(|(b, _)| bound <= b.depth + DEPTH_TOLERANCE) {
@@ -612,8 +666,10 @@ pub fn witness(
                 continue;
             }
             work.exact_tests += 1;
-            if let Some(w) = try_node(model, from, to, yd, z) {
-                let index = rect.a0 * grid.n + rect.c0;
+            let (a, c) = (rect.a0, rect.c0);
+            let mut goal = |x: &Apex| grid.goal_contains_at(model, from, a, c, x);
+            if let Some(w) = try_node_with(model, from, to, yd, z, &mut goal) {
+                let index = a * grid.n + c;
                 if beats(&w, index, &best) {
                     best = Some((w, index));
                 }
@@ -625,9 +681,16 @@ pub fn witness(
             rect_bound(grid, &bounds, &times, half).map(|bound| Pending { bound, rect: half })
         });
         match (first, second) {
-            (Some(x), Some(y)) if x.bound > y.bound => stack.extend([y, x]),
-            (Some(x), Some(y)) => stack.extend([x, y]),
-            (x, y) => stack.extend(x.or(y)),
+            (Some(x), Some(y)) if x.bound > y.bound => {
+                stack.push(y);
+                stack.push(x);
+            }
+            (Some(x), Some(y)) => {
+                stack.push(x);
+                stack.push(y);
+            }
+            (Some(x), None) | (None, Some(x)) => stack.push(x),
+            (None, None) => {}
         }
     }
     let (found, _) = best?;
@@ -643,14 +706,54 @@ pub fn witness(
     if options.refine == 0 || cell.is_none_or(|b| b <= found.depth + DEPTH_TOLERANCE) {
         return Some(found);
     }
-    let mut candidates: Vec<(Real, usize, Real, Real)> = refinement(grid, &found, options)
-        .enumerate()
-        .filter_map(|(index, (yd, z))| {
-            work.bounded += 1;
-            let bound = bounds.depth_bound(Interval::new(yd, yd), Interval::new(z, z))?;
-            (bound > found.depth + DEPTH_TOLERANCE).then_some((bound, index, yd, z))
-        })
-        .collect();
+    // The travel time of each refinement row, computed once (the candidates of a column share it).
+    let m = options.refine;
+    let mut row_times = [0.0; REFINE_ROWS];
+    let row_times: &[Real] = if m <= REFINE_ROWS {
+        for (c, t) in row_times.iter_mut().enumerate().take(m) {
+            *t = bounds.travel_time(refinement_z(&found, d_z, m, c));
+        }
+        &row_times[..m]
+    } else {
+        &[]
+    };
+    let promising = |bound: Option<Real>| bound.filter(|&b| b > found.depth + DEPTH_TOLERANCE);
+    let mut candidates: Vec<(Real, usize, Real, Real)> = Vec::with_capacity(m * m);
+    let mut column = usize::MAX;
+    let mut column_alive = true;
+    for (index, (yd, z)) in refinement(grid, &found, options).enumerate() {
+        let row = index % m.max(1);
+        // A column (one yd*, every row) whose bound promises nothing deeper holds no candidate
+        // (the bound over a range is at least the bound at each of its points).
+        if let (Some(&t_first), Some(&t_last)) = (row_times.first(), row_times.last()) {
+            if index / m.max(1) != column {
+                column = index / m.max(1);
+                work.bounded += 1;
+                let z_range = Interval::new(
+                    refinement_z(&found, d_z, m, 0),
+                    refinement_z(&found, d_z, m, m - 1),
+                );
+                column_alive = promising(bounds.depth_bound_with(
+                    Interval::new(yd, yd),
+                    z_range,
+                    (t_first, t_last),
+                ))
+                .is_some();
+            }
+            if !column_alive {
+                continue;
+            }
+        }
+        work.bounded += 1;
+        let (yd_range, z_range) = (Interval::new(yd, yd), Interval::new(z, z));
+        let bound = match row_times.get(row) {
+            Some(&t) => bounds.depth_bound_with(yd_range, z_range, (t, t)),
+            None => bounds.depth_bound(yd_range, z_range),
+        };
+        if let Some(bound) = promising(bound) {
+            candidates.push((bound, index, yd, z));
+        }
+    }
     candidates.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     let mut top: Option<(Witness, usize)> = None;
     for (bound, index, yd, z) in candidates {
@@ -685,11 +788,21 @@ fn refinement(
 ) -> impl Iterator<Item = (Real, Real)> {
     let m = options.refine;
     let (d_yd, d_z) = grid.cell();
-    let (yd0, z0) = (found.state.yd, found.state.z);
+    let yd0 = found.state.yd;
+    let found = *found;
     (0..m).flat_map(move |a| {
         let yd = yd0 + d_yd * ((a as Real + 0.5) / m as Real - 0.5);
-        (0..m).map(move |c| (yd, z0 + d_z * ((c as Real + 0.5) / m as Real - 0.5)))
+        (0..m).map(move |c| (yd, refinement_z(&found, d_z, m, c)))
     })
+}
+
+/// The most refinement rows whose travel times the fast search tabulates on the stack.
+const REFINE_ROWS: usize = 16;
+
+/// `z*` of refinement row `c` of `m` around `found` (grid spacing `d_z`).
+#[inline]
+fn refinement_z(found: &Witness, d_z: Real, m: usize, c: usize) -> Real {
+    found.state.z + d_z * ((c as Real + 0.5) / m as Real - 0.5)
 }
 
 /// The exhaustive reference: every node of `from`'s grid inside `to`'s domain box scored by
