@@ -6,6 +6,6 @@ mod contacts;
 mod flight;
 mod outcomes;
 mod reproducibility;
-mod slip;
 mod sensing;
+mod slip;
 mod wind;
