@@ -2,9 +2,10 @@
 
 use std::path::PathBuf;
 
-use hop_regions::{Model, generate};
+use hop_graph::GraphOptions;
+use hop_regions::{CoverageGrid, GlobalDomain, Model, generate, safe_landing_coverage};
 
-use crate::common::load_scenario;
+use crate::common::{load_scenario, policy_estimate, progress_bar};
 use crate::output::write_file;
 
 /// Arguments of `coverage`.
@@ -19,6 +20,10 @@ pub struct Args {
     /// Apex speeds of the small multiples (Figs. 4 and 6), m/s, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "-2,-1,0,1,2")]
     speeds: Vec<f64>,
+    /// Instead of the figures, report the fraction of a fine grid of safely landing states (apex
+    /// 0.05 to 3.5 m above the surface landed on) held by all domains and by the global domain.
+    #[arg(long)]
+    report: bool,
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out")]
     out: PathBuf,
@@ -27,6 +32,9 @@ pub struct Args {
 /// Draws the union of domains and of goal sets, prints the covered areas.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.file)?;
+    if args.report {
+        return report(scenario);
+    }
     let model = Model::new(scenario.params, &scenario.sensed);
     let generated = generate(&model, &scenario.generation)?;
     let mut speeds = vec![args.speed];
@@ -64,5 +72,66 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         &coverage.goals,
         "Fig. 6",
     )?;
+    Ok(())
+}
+
+/// `--report`: prepares the scenario, then counts the safely landing grid states per speed.
+fn report(scenario: hop_scenario::Scenario) -> anyhow::Result<()> {
+    let bar = progress_bar(policy_estimate(&scenario), "prepares graph");
+    let prepared = hop_pipeline::prepare(scenario, &GraphOptions::default(), &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let policies = &prepared.generated.policies;
+    let grid = CoverageGrid::default();
+    let all = safe_landing_coverage(
+        &prepared.model,
+        policies,
+        &GlobalDomain::all(policies),
+        &grid,
+    );
+    let global = safe_landing_coverage(
+        &prepared.model,
+        policies,
+        &prepared.plan.global_domain(policies),
+        &grid,
+    );
+    crate::say!(
+        "scenario {}: safely landing apex states, apex {}..{} m above the surface landed on \
+         (grid {} m x {} m), {} policies, {} instances",
+        prepared.scenario.name,
+        grid.height.lo,
+        grid.height.hi,
+        grid.touchdown_step,
+        grid.height_step,
+        policies.len(),
+        prepared.plan.len()
+    );
+    crate::say!(
+        "{:>10} {:>10} {:>14} {:>16}",
+        "speed m/s",
+        "safe",
+        "all domains %",
+        "global domain %"
+    );
+    let (mut safe, mut in_all, mut in_global) = (0, 0, 0);
+    for (a, g) in all.iter().zip(&global) {
+        crate::say!(
+            "{:>10.2} {:>10} {:>14.2} {:>16.2}",
+            a.speed,
+            a.safe,
+            100.0 * a.fraction(),
+            100.0 * g.fraction()
+        );
+        safe += a.safe;
+        in_all += a.covered;
+        in_global += g.covered;
+    }
+    let pct = |n: usize| 100.0 * n as f64 / safe.max(1) as f64;
+    crate::say!(
+        "{:>10} {:>10} {:>14.2} {:>16.2}",
+        "all",
+        safe,
+        pct(in_all),
+        pct(in_global)
+    );
     Ok(())
 }

@@ -5,7 +5,7 @@ use std::collections::{BinaryHeap, VecDeque};
 
 use hop_dynamics::{Apex, Real};
 use hop_graph::{Edge, PreparesGraph};
-use hop_regions::{Model, Policy};
+use hop_regions::{GlobalDomain, Model, Policy};
 
 /// What can go wrong when planning.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -153,6 +153,17 @@ impl Plan {
     #[inline]
     pub fn is_empty(&self) -> bool {
         self.order.is_empty()
+    }
+
+    /// The global domain: the union of the instantiated policies' domains.
+    pub fn global_domain(&self, policies: &[Policy]) -> GlobalDomain {
+        GlobalDomain::new(policies, self.order.iter().copied())
+    }
+
+    /// `x` lies in the global domain (some instantiated policy's domain holds it; exact). For many
+    /// queries build [`Plan::global_domain`] once.
+    pub fn in_global_domain(&self, model: &Model, policies: &[Policy], x: &Apex) -> bool {
+        self.global_domain(policies).contains(model, policies, x)
     }
 
     fn from_instances(goal: Apex, instances: Vec<Option<Instance>>) -> Self {

@@ -9,6 +9,7 @@
 )]
 
 mod aabb;
+mod coverage;
 mod error;
 mod generate;
 mod params;
@@ -16,6 +17,7 @@ mod policy;
 mod touchdown_set;
 
 pub use aabb::Aabb;
+pub use coverage::{CoverageGrid, GlobalDomain, SpeedCoverage, safe_landing_coverage};
 pub use error::{Error, Result};
 pub use generate::{Generated, Skipped, generate, sections};
 pub use params::{GenerationParams, Kind};
