@@ -13,9 +13,10 @@ pub struct Edge {
     pub from: usize,
     /// The prepared policy's id.
     pub to: usize,
-    /// A state in both `G_f(from)` and `D(to)`, the safest found (`Policy::safety_depth`).
+    /// A state in both `G_f(from)` and `D(to)`, the safest found (`hop_regions::handover_safety`).
     pub witness: Apex,
-    /// How safely the witness hands over to `to` (`Policy::safety_depth`), in `(0, 0.5]`.
+    /// How safely the witness hands over to `to` (`hop_regions::handover_safety`: landing depth
+    /// and flight clearance), in `(0, 0.5]`.
     pub depth: Real,
     /// Flight height of the witness above `to`'s virtual surface, m (how long the next fall is).
     pub height: Real,

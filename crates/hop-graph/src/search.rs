@@ -11,7 +11,8 @@
 //! velocity is feasible from all of `D(i)` ([`GoalNodes`], the part of `G_f` that does not depend
 //! on `y*`). For a pair, the search takes each node inside `j`'s speed and height ranges, the `y*`
 //! that centres the touchdown on `j` (clamped into both intervals), keeps the candidates passing
-//! both exact tests and returns the safest (`Policy::safety_depth`), refined on a finer grid around it.
+//! both exact tests and returns the safest (`hop_regions::handover_safety`: the landing's depth and
+//! the flight's clearance to the terrain), refined on a finer grid around it.
 //! Every returned point is exact by construction; a pair whose intersection falls between the
 //! nodes can be missed (an edge lost costs coverage, never soundness).
 
@@ -23,7 +24,7 @@ use hop_regions::{Model, Policy};
 pub struct Witness {
     /// The apex state, in both sets.
     pub state: Apex,
-    /// `Policy::safety_depth` of `j` at `state`, in `(0, 0.5]`.
+    /// `hop_regions::handover_safety` at `state` (depth in `D(j)` and clearance), in `(0, 0.5]`.
     pub depth: Real,
 }
 
@@ -159,7 +160,7 @@ fn try_node(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Opt
     (to.domain_contains(model, &x) && from.goal_contains(model, &x))
         .then(|| Witness {
             state: x,
-            depth: to.safety_depth(model, &x),
+            depth: hop_regions::handover_safety(model, from, to, &x),
         })
         .filter(|w| w.depth > 0.0)
 }

@@ -1,13 +1,14 @@
 //! Policy generation from a terrain map (the paper's Section IV-B).
 //!
-//! Every ground piece of the sensed map is cut into sections of length `l_g`, laid side by side and
-//! centred on the piece (a remainder shorter than `l_g` is split between the two ends and left
-//! without policies). Each section gets the six kinds times every energy level.
+//! Every ground piece of the sensed map, of length `L`, is cut into `n = ceil(L / l_g)` equal
+//! sections of length `L / n <= l_g` (variable-length sections, the paper's future work), so that
+//! every foothold is covered whatever the piece's length. Each section gets the six kinds times
+//! every energy level.
 
 use hop_dynamics::{ControlBounds, Interval, Real};
 use hop_terrain::Surface;
 
-use crate::params::{GenerationParams, Kind};
+use crate::params::{GenerationParams, Kind, ShiftSign};
 use crate::policy::{Envelope, Model, Policy, PolicySpec, Section};
 use crate::{Error, Result};
 
@@ -84,12 +85,34 @@ impl GenerationParams {
         Ok(())
     }
 
-    /// Incoming speed range, outgoing speed range and stance-shift range of a kind.
+    /// The number of sections of a ground piece of length `length`: `ceil(length / l_g)` (at
+    /// least 1), with a relative slack of `1e-9` so that `1.0 / 0.25` gives 4.
+    pub fn section_count(&self, length: Real) -> usize {
+        let ratio = length / self.section_length;
+        if !(ratio.is_finite() && ratio > 0.0) {
+            return 0;
+        }
+        ((ratio * (1.0 - 1e-9)).ceil() as usize).max(1)
+    }
+
+    /// Incoming speed range, outgoing speed range and stance-shift range of a kind, with the
+    /// stance shift signed by the direction of travel (the paper's convention).
     pub fn ranges(&self, kind: Kind) -> (Interval, Interval, Interval) {
+        self.ranges_with(kind, self.shift_sign == ShiftSign::Either)
+    }
+
+    /// As [`GenerationParams::ranges`]; with `either_sign` the leaving kinds' stance shift is the
+    /// hull of `exit_shift` and its mirror.
+    pub fn ranges_with(&self, kind: Kind, either_sign: bool) -> (Interval, Interval, Interval) {
         let fwd = self.forward_speed;
         let back = Interval::new(-fwd.hi, -fwd.lo);
-        let exit_fwd = self.exit_shift;
-        let exit_back = Interval::new(-exit_fwd.hi, -exit_fwd.lo);
+        let mirror = Interval::new(-self.exit_shift.hi, -self.exit_shift.lo);
+        let both = self.exit_shift.hull(&mirror);
+        let (exit_fwd, exit_back) = if either_sign {
+            (both, both)
+        } else {
+            (self.exit_shift, mirror)
+        };
         let eps = self.stop_speed;
         let stop = Interval::new(-eps, eps);
         match kind {
@@ -103,9 +126,10 @@ impl GenerationParams {
     }
 }
 
-/// Cuts the model's ground into sections of `params.section_length`.
+/// Cuts the model's ground into sections: `ceil(L / l_g)` equal ones per ground piece of length
+/// `L` (see [`GenerationParams::section_count`]). Nothing is skipped; the list of skipped
+/// stretches stays for pieces that cannot be cut (none of a valid terrain).
 pub fn sections(model: &Model, params: &GenerationParams) -> (Vec<Section>, Vec<Skipped>) {
-    let l_g = params.section_length;
     let mut sections = Vec::new();
     let mut skipped = Vec::new();
     let pieces = model.ground().pieces();
@@ -117,15 +141,12 @@ pub fn sections(model: &Model, params: &GenerationParams) -> (Vec<Section>, Vec<
             continue;
         }
         let length = piece.length();
-        // Tolerate round-off: 1.0 / 0.25 must give 4 sections.
-        let count = ((length / l_g) + 1e-9).floor() as usize;
+        let count = params.section_count(length);
         if count == 0 {
             skipped.push(Skipped {
                 piece: piece_index,
                 span: Interval::new(piece.start, piece.end),
-                reason: format!(
-                    "ground piece {length:.3} m long is shorter than a section ({l_g} m)"
-                ),
+                reason: format!("ground piece {length} m long cannot be cut into sections"),
             });
             continue;
         }
@@ -139,27 +160,20 @@ pub fn sections(model: &Model, params: &GenerationParams) -> (Vec<Section>, Vec<
             last += 1;
         }
         let ground = Interval::new(pieces[first].start, pieces[last].end);
-        let margin = 0.5 * (length - count as Real * l_g).max(0.0);
-        if margin > 1e-9 {
-            let reason = format!("remainder of {:.3} m split between both ends", 2.0 * margin);
-            skipped.push(Skipped {
-                piece: piece_index,
-                span: Interval::new(piece.start, piece.start + margin),
-                reason: reason.clone(),
-            });
-            skipped.push(Skipped {
-                piece: piece_index,
-                span: Interval::new(piece.end - margin, piece.end),
-                reason,
-            });
-        }
+        let span = Interval::new(piece.start, piece.end);
         for c in 0..count {
-            let start = piece.start + margin + c as Real * l_g;
+            // Ends from the piece's ends, so that neighbouring sections share them exactly.
+            let start = span.lerp(c as Real / count as Real);
+            let end = if c + 1 == count {
+                piece.end
+            } else {
+                span.lerp((c + 1) as Real / count as Real)
+            };
             sections.push(Section {
                 index: sections.len(),
                 piece: piece_index,
                 start,
-                end: start + l_g,
+                end,
                 height: piece.height,
                 ground,
             });
@@ -178,8 +192,14 @@ pub fn generate(model: &Model, params: &GenerationParams) -> Result<Generated> {
         .filter(|p| p.surface == Surface::Ground)
         .map(|p| p.length())
         .sum();
-    let estimate =
-        ground / params.section_length * (Kind::ALL.len() * params.energy_levels.len()) as Real;
+    let pieces = model
+        .ground()
+        .pieces()
+        .iter()
+        .filter(|p| p.surface == Surface::Ground)
+        .count();
+    let estimate = (ground / params.section_length + pieces as Real)
+        * (Kind::ALL.len() * params.energy_levels.len()) as Real;
     if !(estimate <= MAX_POLICIES as Real) {
         return Err(Error::TooManyPolicies {
             estimate,
@@ -206,25 +226,39 @@ pub fn generate(model: &Model, params: &GenerationParams) -> Result<Generated> {
         Vec::with_capacity(sections.len() * Kind::ALL.len() * params.energy_levels.len());
     for section in &sections {
         for kind in Kind::ALL {
-            let (speed_in, speed_out, dy) = params.ranges(kind);
             for (level, energy) in params.energy_levels.iter().enumerate() {
-                let spec = PolicySpec {
-                    id: policies.len(),
-                    section: *section,
-                    kind,
-                    level,
-                    speed_in,
-                    speed_out,
-                    energy: *energy,
-                    min_height: params.apex_height.lo,
-                    controls: ControlBounds {
-                        k: params.k,
-                        theta: params.theta,
-                        dy,
-                    },
-                    envelope,
+                let spec = |either_sign: bool| {
+                    let (speed_in, speed_out, dy) = params.ranges_with(kind, either_sign);
+                    PolicySpec {
+                        id: policies.len(),
+                        section: *section,
+                        kind,
+                        level,
+                        speed_in,
+                        speed_out,
+                        energy: *energy,
+                        min_height: params.apex_height.lo,
+                        controls: ControlBounds {
+                            k: params.k,
+                            theta: params.theta,
+                            dy,
+                        },
+                        envelope,
+                    }
                 };
-                policies.push(Policy::new(model, spec));
+                let either = params.shift_sign == ShiftSign::Either;
+                let mut policy = Policy::new(model, spec(either));
+                // Where the travel-signed shift leaves no goal (a wall ahead), allow either sign.
+                if params.shift_sign == ShiftSign::Needed
+                    && !kind.is_stop()
+                    && policy.goal_box().is_none()
+                {
+                    let widened = Policy::new(model, spec(true));
+                    if widened.goal_box().is_some() {
+                        policy = widened;
+                    }
+                }
+                policies.push(policy);
             }
         }
     }

@@ -9,6 +9,7 @@
 )]
 
 mod aabb;
+mod clearance;
 mod coverage;
 mod error;
 mod generate;
@@ -17,9 +18,10 @@ mod policy;
 mod touchdown_set;
 
 pub use aabb::Aabb;
+pub use clearance::{CLEARANCE_SCALE, arc_clearance, handover_safety};
 pub use coverage::{CoverageGrid, GlobalDomain, SpeedCoverage, safe_landing_coverage};
 pub use error::{Error, Result};
 pub use generate::{Generated, Skipped, generate, sections};
-pub use params::{GenerationParams, Kind};
-pub use policy::{Envelope, Model, Policy, PolicySpec, Section, model_step};
+pub use params::{GenerationParams, Kind, ShiftSign};
+pub use policy::{BOUND_SLACK, Envelope, Model, Policy, PolicySpec, Section, model_step};
 pub use touchdown_set::TouchdownSet;

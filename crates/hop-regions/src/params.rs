@@ -41,16 +41,45 @@ impl Kind {
     }
 }
 
-/// Parameters of policy generation. Every number has the paper's value as default.
+/// Which sign the stance shift of a step that leaves in a direction may take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ShiftSign {
+    /// The paper's convention: shifts in the direction of travel only (`exit_shift` forward, its
+    /// mirror backward). The last section before a step up then has no forward exit.
+    Travel,
+    /// Either sign wherever the geometry needs it: a policy whose every travel-signed shift is
+    /// blocked (a wall ahead) gets the hull of `exit_shift` and its mirror instead.
+    #[default]
+    Needed,
+    /// Either sign for every leaving policy: `dy` in the hull of `exit_shift` and its mirror.
+    Either,
+}
+
+impl ShiftSign {
+    /// The name used in scenario files: `travel`, `needed`, `either`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ShiftSign::Travel => "travel",
+            ShiftSign::Needed => "needed",
+            ShiftSign::Either => "either",
+        }
+    }
+}
+
+/// Parameters of policy generation. Every number has the paper's value as default, except the
+/// envelope (apex heights `[0.05, 3.5]` above the virtual surface and the energy levels reaching
+/// them at every speed up to 2.5 m/s) and the stance-shift sign, which go beyond it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GenerationParams {
-    /// Length `l_g` of a foothold section, m (0.25).
+    /// Largest length `l_g` of a foothold section, m (0.25): a ground piece of length `L` is cut
+    /// into `ceil(L / l_g)` equal sections (the paper's future work: variable-length sections).
     pub section_length: Real,
     /// Apex speed range of forward motion `R_V`, m/s (`[0, 2.5]`); backward is its mirror.
     pub forward_speed: Interval,
     /// Top speed `eps` of the slow motion the stopping kinds accept, m/s (0.5).
     pub stop_speed: Real,
-    /// Global apex flight-height range above the section's virtual surface, m (`[0.2, 3]`);
+    /// Global apex flight-height range above the section's virtual surface, m (`[0.05, 3.5]`; the
+    /// paper's `[0.2, 3]`);
     /// its lower end is the minimum apex height `h_min`.
     pub apex_height: Interval,
     /// Energy levels `R_E`, as equivalent heights `H = (z - z_v) + yd^2 / (2 g)` above the
@@ -64,6 +93,9 @@ pub struct GenerationParams {
     pub exit_shift: Interval,
     /// Stance shift of stopping steps, m (`[-0.25, 0.25]`).
     pub stop_shift: Interval,
+    /// The sign of the stance shift of leaving steps ([`ShiftSign::Needed`]; the paper's is
+    /// [`ShiftSign::Travel`]).
+    pub shift_sign: ShiftSign,
 }
 
 impl Default for GenerationParams {
@@ -72,17 +104,20 @@ impl Default for GenerationParams {
             section_length: 0.25,
             forward_speed: Interval::new(0.0, 2.5),
             stop_speed: 0.5,
-            apex_height: Interval::new(0.2, 3.0),
+            apex_height: Interval::new(0.05, 3.5),
             energy_levels: vec![
+                Interval::new(0.05, 0.4),
                 Interval::new(0.2, 0.7),
                 Interval::new(0.5, 1.3),
                 Interval::new(1.0, 2.2),
                 Interval::new(1.8, 3.0),
+                Interval::new(2.6, 3.85),
             ],
             k: Interval::new(0.5, 2.0),
             theta: Interval::new(-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2),
             exit_shift: Interval::new(0.0, 0.5),
             stop_shift: Interval::new(-0.25, 0.25),
+            shift_sign: ShiftSign::Needed,
         }
     }
 }

@@ -30,6 +30,10 @@ use crate::aabb::Aabb;
 use crate::params::Kind;
 use crate::touchdown_set::TouchdownSet;
 
+/// Slack of the envelope bounds in [`Policy::domain_contains`] and [`Policy::goal_contains`]
+/// (m, m/s): far below anything the simulator resolves (it locates events to 1e-9 m).
+pub const BOUND_SLACK: Real = 1e-9;
+
 /// The planner's model of the world: hopper parameters and the *virtual* sensed terrain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
@@ -287,18 +291,20 @@ impl Policy {
         &self.touchdowns
     }
 
-    /// Exact test of `x in D`.
+    /// Exact test of `x in D`. The envelope bounds (speed, minimum height, energy) are compared
+    /// with a slack of [`BOUND_SLACK`], so that a state given exactly on a bound is held despite
+    /// round-off (`0.6 - 0.4 < 0.2`); the touchdown and free-space conditions are exact.
     pub fn domain_contains(&self, model: &Model, x: &Apex) -> bool {
-        if !x.is_finite() || !self.speed_in.contains(x.yd) {
+        if !x.is_finite() || !self.speed_in.contains_with(x.yd, BOUND_SLACK) {
             return false;
         }
         let g = model.gravity();
         let h = x.z - self.surface_height;
-        if !(h >= self.min_height) {
+        if !(h >= self.min_height - BOUND_SLACK && h >= 0.0) {
             return false;
         }
         let equivalent_height = h + x.yd * x.yd / (2.0 * g);
-        if !self.energy.contains(equivalent_height) {
+        if !self.energy.contains_with(equivalent_height, BOUND_SLACK) {
             return false;
         }
         let touchdown_y = x.y + x.yd * (2.0 * h / g).sqrt();
@@ -312,7 +318,10 @@ impl Policy {
 
     /// Exact test of `x in G_f`.
     pub fn goal_contains(&self, model: &Model, x: &Apex) -> bool {
-        if !x.is_finite() || !self.speed_out.contains(x.yd) || self.touchdowns.is_empty() {
+        if !x.is_finite()
+            || !self.speed_out.contains_with(x.yd, BOUND_SLACK)
+            || self.touchdowns.is_empty()
+        {
             return false;
         }
         let params = model.params();

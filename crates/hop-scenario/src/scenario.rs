@@ -104,13 +104,11 @@ impl Scenario {
     /// Number of whole foothold sections of `generation.section_length` that fit on the ground
     /// pieces of the sensed terrain (what the planner discretises).
     pub fn ground_sections(&self) -> usize {
-        let l = self.generation.section_length;
         self.sensed
             .pieces()
             .iter()
             .filter(|p| p.surface == Surface::Ground)
-            // The small slack keeps 1.0 / 0.25 at 4 despite rounding.
-            .map(|p| (p.length() / l + 1e-9).floor() as usize)
+            .map(|p| self.generation.section_count(p.length()))
             .sum()
     }
 

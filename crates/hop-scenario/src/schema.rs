@@ -169,6 +169,30 @@ pub struct PoliciesDef {
     pub exit_shift: Range,
     /// Stance shift of stopping steps, m.
     pub stop_shift: Range,
+    /// Sign of the stance shift of leaving steps: `Travel` (the paper's), `Needed`, `Either`.
+    pub shift_sign: ShiftSignDef,
+}
+
+/// `policies.shift_sign`: which sign a leaving step's stance shift may take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+pub enum ShiftSignDef {
+    /// The paper's convention: in the direction of travel only.
+    Travel,
+    /// Either sign where the travel-signed shift is blocked (a wall ahead).
+    #[default]
+    Needed,
+    /// Either sign for every leaving step.
+    Either,
+}
+
+impl From<ShiftSignDef> for hop_regions::ShiftSign {
+    fn from(d: ShiftSignDef) -> Self {
+        match d {
+            ShiftSignDef::Travel => hop_regions::ShiftSign::Travel,
+            ShiftSignDef::Needed => hop_regions::ShiftSign::Needed,
+            ShiftSignDef::Either => hop_regions::ShiftSign::Either,
+        }
+    }
 }
 
 impl Default for PoliciesDef {
@@ -185,6 +209,7 @@ impl Default for PoliciesDef {
             theta: r(g.theta),
             exit_shift: r(g.exit_shift),
             stop_shift: r(g.stop_shift),
+            shift_sign: ShiftSignDef::default(),
         }
     }
 }

@@ -178,6 +178,7 @@ fn build(def: &ScenarioDef, params: Params, actual: Terrain, sensed: Terrain) ->
         theta: iv(p.theta),
         exit_shift: iv(p.exit_shift),
         stop_shift: iv(p.stop_shift),
+        shift_sign: p.shift_sign.into(),
     };
     let apex = |s: StateDef| Apex::new(s.y, s.z, s.yd);
     let goal = apex(def.goal);

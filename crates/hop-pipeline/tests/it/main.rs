@@ -141,3 +141,33 @@ fn robust_scenario_reactive_survives_every_seed_open_loop_none() {
         runs[1].reactive.apexes[1].state
     );
 }
+
+/// The smallest clearance (m) between the terrain and the flights the plan makes along the ideal
+/// run: from each selected policy to its instance's goal (ascent) and onto the prepared policy
+/// (descent).
+fn plan_clearance(p: &Prepared, run: &hop_sim::Run) -> f64 {
+    let policies = &p.generated.policies;
+    let mut least = f64::INFINITY;
+    for id in run
+        .apexes
+        .iter()
+        .filter_map(|a| a.command.and_then(|c| c.policy))
+    {
+        let instance = p.plan.instance(id).unwrap();
+        let ascent = policies[id].ascent_clearance(&p.model, &instance.goal);
+        let descent = instance.prepares.map_or(f64::INFINITY, |next| {
+            policies[next].descent_clearance(&p.model, &instance.goal)
+        });
+        least = least.min(ascent).min(descent);
+    }
+    least
+}
+
+/// The plan's flights keep at least 5 cm from every corner and face (fig8's plan used to pass the
+/// top corner of the step at y = 8.5 by millimetres, so a 0.05 N wind put the body into its face).
+#[test]
+fn planned_flights_keep_clear_of_corners() {
+    let (p, runs) = scenario("fig8");
+    let clearance = plan_clearance(&p, &runs.ideal);
+    assert!(clearance >= 0.05, "planned clearance {clearance} m");
+}

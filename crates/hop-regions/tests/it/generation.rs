@@ -4,37 +4,117 @@ use crate::common::*;
 use hop_regions::{GenerationParams, Kind, generate};
 
 #[test]
-fn twenty_four_policies_per_section() {
+fn six_kinds_times_the_levels_per_section() {
     let terrain = hop_terrain::Terrain::new(&[ground(0.0, 10.0, 0.0)]).unwrap();
     let m = model(&terrain);
     let g = generated(&m);
+    let per_section = 6 * GenerationParams::default().energy_levels.len();
     assert_eq!(g.sections.len(), 40);
-    assert_eq!(g.policies.len(), 960);
+    assert_eq!(g.policies.len(), 40 * per_section);
     for (i, p) in g.policies.iter().enumerate() {
         assert_eq!(p.id(), i);
     }
-    let p = &g.policies[17 * 24 + 2];
+    let p = &g.policies[17 * per_section + 2];
     assert_eq!(p.name(), "s17.ff.e2");
     assert_eq!(p.kind(), Kind::Ff);
     assert!(g.skipped.is_empty());
 }
 
 #[test]
-fn short_pieces_and_remainders_are_reported() {
+fn every_piece_is_cut_into_equal_sections_whatever_its_length() {
     let terrain =
         hop_terrain::Terrain::new(&[ground(0.0, 0.2, 0.0), ground(0.2, 1.3, 0.3)]).unwrap();
     let m = model(&terrain);
     let g = generated(&m);
-    assert_eq!(g.sections.len(), 4);
-    // Centred: remainder 0.1 m split at both ends.
+    // 0.2 m: one section; 1.1 m: ceil(4.4) = 5 sections of 0.22 m.
+    assert_eq!(g.sections.len(), 6);
+    assert!(g.skipped.is_empty(), "{:?}", g.skipped);
+    assert_eq!((g.sections[0].start, g.sections[0].end), (0.0, 0.2));
+    for pair in g.sections.windows(2) {
+        assert_eq!(pair[0].end, pair[1].start, "sections leave a gap");
+    }
+    for s in &g.sections[1..] {
+        assert!((s.end - s.start - 0.22).abs() < 1e-12, "{s:?}");
+        assert!((s.height - 0.3).abs() < 1e-12);
+    }
+    assert_eq!(g.sections[5].end, 1.3);
+}
+
+/// A 2.7 m piece (not a multiple of the 0.25 m section length) between two others: every safely
+/// landing apex state over it, apex 0.05 to 3.5 m above it and speeds to 2.5 m/s, lies in some
+/// domain. The paper's fixed sections left 0.2 m of it, and its envelope apex heights below
+/// 0.2 m and above 3 m, without any policy.
+#[test]
+fn a_piece_of_2_7_m_is_covered_everywhere() {
+    use hop_regions::{CoverageGrid, GlobalDomain, safe_landing_coverage};
+    let terrain = hop_terrain::Terrain::new(&[
+        ground(0.0, 1.0, 0.2),
+        ground(1.0, 3.7, 0.0),
+        ground(3.7, 4.5, 0.5),
+    ])
+    .unwrap();
+    let m = model(&terrain);
+    let g = generated(&m);
+    let grid = CoverageGrid {
+        speeds: vec![-2.5, -1.3, 0.0, 0.7, 2.5],
+        height_step: 0.05,
+        touchdown_step: 0.02,
+        ..CoverageGrid::default()
+    };
+    let coverage = safe_landing_coverage(&m, &g.policies, &GlobalDomain::all(&g.policies), &grid);
+    for c in &coverage {
+        assert!(c.safe > 0);
+        assert_eq!(c.covered, c.safe, "speed {}: {c:?}", c.speed);
+    }
+}
+
+/// The last section before a step up has forward goals: its stance shift may point backward
+/// (`ShiftSign::Needed`, the default). With the paper's convention it has none.
+#[test]
+fn the_section_before_a_step_up_has_a_forward_exit() {
+    use hop_regions::ShiftSign;
+    use rand::SeedableRng;
+    let terrain =
+        hop_terrain::Terrain::new(&[ground(0.0, 2.0, 0.0), ground(2.0, 4.0, 0.3)]).unwrap();
+    let m = model(&terrain);
+    let last_before_step = |params: &GenerationParams| -> Vec<hop_regions::Policy> {
+        generate(&m, params)
+            .unwrap()
+            .policies
+            .into_iter()
+            .filter(|p| p.section().end == 2.0 && p.kind() == Kind::Ff)
+            .collect()
+    };
+    let travel = GenerationParams {
+        shift_sign: ShiftSign::Travel,
+        ..GenerationParams::default()
+    };
     assert!(
-        (g.sections[0].start - 0.25).abs() < 1e-12,
-        "{:?}",
-        g.sections[0]
+        last_before_step(&travel)
+            .iter()
+            .all(|p| p.goal_box().is_none())
     );
-    assert!((g.sections[0].height - 0.3).abs() < 1e-12);
-    assert_eq!(g.skipped.len(), 3);
-    assert!(g.skipped[0].reason.contains("shorter"));
+    let needed = last_before_step(&GenerationParams::default());
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let with_goals: Vec<_> = needed
+        .iter()
+        .filter_map(|p| p.sample_goal(&m, &mut rng, 200_000).map(|x| (p, x)))
+        .collect();
+    assert!(
+        with_goals.len() >= 3,
+        "forward goals of {} of {} levels",
+        with_goals.len(),
+        needed.len()
+    );
+    for (p, x) in with_goals {
+        assert!(x.yd > 0.0 && p.goal_contains(&m, &x));
+        assert!(
+            p.controls().dy.lo < 0.0,
+            "{}: {:?}",
+            p.name(),
+            p.controls().dy
+        );
+    }
 }
 
 #[test]

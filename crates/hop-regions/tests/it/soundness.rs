@@ -211,7 +211,7 @@ fn one_hop_from_the_domain_reaches_every_feasible_goal() {
         let sections = case.section_starts.len() + near_wall_starts(case.name).len();
         assert_eq!(
             count,
-            24 * sections,
+            6 * hop_regions::GenerationParams::default().energy_levels.len() * sections,
             "{}: policies of the chosen sections",
             case.name
         );
