@@ -12,6 +12,7 @@ mod output;
 mod policies;
 mod run;
 mod study;
+mod sweep;
 
 /// Reactive footstep planning for a planar spring-mass hopper.
 #[derive(Debug, Parser)]
@@ -33,6 +34,8 @@ enum Cmd {
     Run(run::Args),
     /// Run the reactive and open-loop controllers over many disturbance seeds.
     Study(study::Args),
+    /// Success rates with 95 % intervals over a grid of disturbance values.
+    Sweep(sweep::Args),
     /// Run the criterion benchmarks.
     Bench(bench::Args),
 }
@@ -51,6 +54,7 @@ fn main() -> ExitCode {
         Cmd::Coverage(args) => coverage::run(&args),
         Cmd::Run(args) => run::run(&args),
         Cmd::Study(args) => study::run(&args),
+        Cmd::Sweep(args) => sweep::run(&args),
         Cmd::Bench(args) => bench::run(&args),
     };
     match result {

@@ -10,15 +10,22 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+mod sweep;
+
 use std::time::{Duration, Instant};
 
 use hop_dynamics::Control;
 use hop_executive::{Decision, Executive, OpenLoop};
-use hop_graph::{GraphOptions, PreparesGraph};
+pub use hop_graph::GraphOptions;
+use hop_graph::PreparesGraph;
 use hop_planner::Plan;
 use hop_regions::{Generated, Model};
 use hop_scenario::Scenario;
 use hop_sim::{Disturbances, Run, simulate};
+pub use sweep::{
+    FAILURE_KINDS, Knob, MAX_STEPS, Sweep, SweepOptions, SweepPoint, Tally, Vary, failure_kind,
+    perturbed_sensed, sweep, trial_start, wilson,
+};
 
 /// What can stop a scenario from running.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -29,6 +36,9 @@ pub enum Error {
     /// The planner could not plan (for example a goal in no feasible goal set).
     #[error("planning: {0}")]
     Planner(#[from] hop_planner::Error),
+    /// A sweep's description is meaningless (the message names the argument).
+    #[error("sweep: {0}")]
+    Sweep(String),
 }
 
 /// The pipeline's result type.
@@ -78,12 +88,17 @@ pub struct Runs {
 }
 
 /// Generates the policies, builds the graph and plans. `progress` is called once per policy
-/// during the graph construction.
+/// during the graph construction. With `disturbances.sensed_height_error > 0` the planner's map
+/// is first [`perturbed_sensed`] with the scenario's seed.
 pub fn prepare(
-    scenario: Scenario,
+    mut scenario: Scenario,
     graph_options: &GraphOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Prepared> {
+    if scenario.sensed_height_error > 0.0 {
+        scenario.sensed = perturbed_sensed(&scenario, scenario.disturbances.seed);
+        scenario.sensed_height_error = 0.0;
+    }
     let mut timings = Timings::default();
     let model = Model::new(scenario.params, &scenario.sensed);
     let t = Instant::now();
@@ -115,6 +130,17 @@ pub fn prepare(
 }
 
 impl Prepared {
+    /// [`prepare`] with the default graph options and no progress callback.
+    pub fn new(scenario: Scenario) -> Result<Prepared> {
+        prepare(scenario, &GraphOptions::default(), &|| {})
+    }
+
+    /// `x` lies in the global domain: the union of the domains of the plan's instances (exact).
+    pub fn in_global_domain(&self, x: &hop_dynamics::Apex) -> bool {
+        self.plan
+            .in_global_domain(&self.model, &self.generated.policies, x)
+    }
+
     /// Simulates the ideal, reactive and open-loop runs under the scenario's disturbances.
     pub fn simulate(&mut self) -> Runs {
         let t = Instant::now();

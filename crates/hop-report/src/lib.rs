@@ -26,8 +26,8 @@ mod trace;
 
 pub use error::{Error, Result};
 pub use figure::{
-    Coverage, CrossSection, RunFigure, SliceCoverage, Trajectory, coverage_figures,
-    cross_sections_for_run, run_figure,
+    Coverage, CrossSection, RunFigure, SliceCoverage, SweepFigure, SweepSeries, Trajectory,
+    coverage_figures, cross_sections_for_run, run_figure, sweep_figure,
 };
 pub use table::{BoxRow, PolicyRow, SectionRow, policy_rows, policy_summary, policy_table};
 pub use trace::{

@@ -37,6 +37,9 @@ pub struct Scenario {
     pub disturbances: Disturbances,
     /// Weights of the planner's cost function.
     pub planner: PlannerOptions,
+    /// Bound of the random error of every ground piece's sensed height, m (applied by
+    /// `hop_pipeline::perturbed_sensed`, a new map per seed).
+    pub sensed_height_error: Real,
 }
 
 /// Parses and validates a scenario. `source_name` (usually the file's path) prefixes every

@@ -272,6 +272,9 @@ pub struct DisturbancesDef {
     pub measurement_noise: NoiseDef,
     /// Error on the applied control.
     pub actuation_error: ActuationDef,
+    /// Bound of a random error of the sensed height of every ground piece, m: each piece's sensed
+    /// height is shifted by an amount drawn uniformly in `[-e, e]` from the seed (0: none).
+    pub sensed_height_error: Real,
 }
 
 impl Default for DisturbancesDef {
@@ -282,6 +285,7 @@ impl Default for DisturbancesDef {
             wind: WindDef::default(),
             measurement_noise: NoiseDef::default(),
             actuation_error: ActuationDef::default(),
+            sensed_height_error: 0.0,
         }
     }
 }

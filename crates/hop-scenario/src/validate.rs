@@ -232,6 +232,7 @@ fn build(def: &ScenarioDef, params: Params, actual: Terrain, sensed: Terrain) ->
         goal,
         sim,
         disturbances,
+        sensed_height_error: d.sensed_height_error,
     }
 }
 
@@ -720,4 +721,9 @@ fn disturbances(c: &mut Checker, def: &ScenarioDef) {
     ] {
         c.non_negative(field, v, "a standard deviation");
     }
+    c.non_negative(
+        "disturbances.sensed_height_error",
+        d.sensed_height_error,
+        "an error bound",
+    );
 }

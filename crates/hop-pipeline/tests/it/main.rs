@@ -171,3 +171,135 @@ fn planned_flights_keep_clear_of_corners() {
     let clearance = plan_clearance(&p, &runs.ideal);
     assert!(clearance >= 0.05, "planned clearance {clearance} m");
 }
+
+mod sweeps {
+    use hop_pipeline::{FAILURE_KINDS, Knob, Sweep, SweepOptions, Vary, sweep};
+
+    /// A short course: a step up and a hole, so that disturbances make some runs fail.
+    const SMALL: &str = r#"Scenario(
+        name: "small",
+        model: (mass: 1.0, gravity: 9.81, leg_length: 0.4),
+        terrain: [
+            Ground(start: 0.0, end: 1.0, height: 0.0),
+            Ground(start: 1.0, end: 2.0, height: 0.2),
+            Hole(start: 2.0, end: 2.5, floor: -1.0),
+            Ground(start: 2.5, end: 3.5, height: 0.0),
+        ],
+        policies: (section_length: 0.5),
+        start: (y: 0.3, z: 1.1, yd: 0.0),
+        goal: (y: 3.0, z: 0.7, yd: 0.0),
+        disturbances: (seed: 5, wind: (constant: 0.05)),
+        max_hops: 30,
+    )"#;
+
+    fn small() -> hop_scenario::Scenario {
+        hop_scenario::load("small", SMALL).unwrap()
+    }
+
+    fn run(threads: usize, varies: &[Vary], trials: u64) -> Sweep {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let options = SweepOptions {
+            trials,
+            start_spread: Some([0.1, 0.1, 0.1]),
+            ..SweepOptions::default()
+        };
+        pool.install(|| sweep(&small(), varies, &options, &|| {}).unwrap())
+    }
+
+    #[test]
+    fn a_sweep_does_not_depend_on_the_thread_count() {
+        let varies = [
+            Vary::parse("disturbances.wind.constant=0:0.4:2").unwrap(),
+            Vary::parse("disturbances.measurement_noise=0:0.03:2").unwrap(),
+        ];
+        let one = run(1, &varies, 12);
+        let many = run(3, &varies, 12);
+        assert_eq!(one, many);
+        // The disturbances do something: not every trial of every point ends alike.
+        let rates: Vec<f64> = one.points.iter().map(|p| p.reactive.rate()).collect();
+        let open: Vec<f64> = one.points.iter().map(|p| p.open_loop.rate()).collect();
+        assert!(
+            rates.iter().chain(&open).any(|r| *r != rates[0]),
+            "{rates:?} {open:?}"
+        );
+    }
+
+    #[test]
+    fn the_table_and_the_csv_have_the_columns() {
+        let varies = [Vary::parse("disturbances.wind.constant=0:0.2:2").unwrap()];
+        let s = run(2, &varies, 5);
+        assert_eq!(s.points.len(), 2);
+        let mut header = vec![
+            "disturbances.wind.constant",
+            "controller",
+            "trials",
+            "successes",
+            "success_rate",
+            "wilson_lo",
+            "wilson_hi",
+            "mean_hops",
+        ];
+        header.extend(FAILURE_KINDS);
+        let csv = s.csv().unwrap();
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines[0], header.join(","));
+        assert_eq!(lines.len(), 1 + 2 * 2);
+        for (line, (value, controller)) in lines[1..].iter().zip([
+            ("0", "reactive"),
+            ("0", "open_loop"),
+            ("0.2", "reactive"),
+            ("0.2", "open_loop"),
+        ]) {
+            let cells: Vec<&str> = line.split(',').collect();
+            assert_eq!(cells.len(), header.len());
+            assert_eq!((cells[0], cells[1], cells[2]), (value, controller, "5"));
+            let successes: u64 = cells[3].parse().unwrap();
+            let failures: u64 = cells[8..].iter().map(|c| c.parse::<u64>().unwrap()).sum();
+            assert_eq!(successes + failures, 5, "{line}");
+            let (rate, lo, hi): (f64, f64, f64) = (
+                cells[4].parse().unwrap(),
+                cells[5].parse().unwrap(),
+                cells[6].parse().unwrap(),
+            );
+            assert!(lo <= rate && rate <= hi, "{line}");
+        }
+        let table = s.table();
+        assert_eq!(table.lines().count(), 5);
+        assert!(table.lines().next().unwrap().contains("wilson_hi"));
+    }
+
+    #[test]
+    fn wilson_intervals_match_known_values() {
+        // 8 of 10 at z = 1.96: [0.4902, 0.9433] (Wilson 1927; Newcombe 1998, table I).
+        let (lo, hi) = hop_pipeline::wilson(8, 10, 1.96);
+        assert!(
+            (lo - 0.4902).abs() < 5e-4 && (hi - 0.9433).abs() < 5e-4,
+            "{lo} {hi}"
+        );
+        let (lo, hi) = hop_pipeline::wilson(0, 20, 1.96);
+        assert!(lo == 0.0 && (hi - 0.1611).abs() < 5e-4, "{lo} {hi}");
+    }
+
+    #[test]
+    fn bad_vary_arguments_are_refused_with_the_reason() {
+        let e = Vary::parse("disturbances.wind.speed=0:1:3").unwrap_err();
+        assert!(e.to_string().contains("disturbances.wind.constant"), "{e}");
+        let e = Vary::parse("disturbances.wind.constant=0:1").unwrap_err();
+        assert!(e.to_string().contains("FROM:TO:STEPS"), "{e}");
+        let e = Vary::parse("disturbances.measurement_noise=-1:1:3").unwrap_err();
+        assert!(e.to_string().contains(">= 0"), "{e}");
+        assert_eq!(
+            Vary::parse("disturbances.sensed_height_error=0:0.3:4")
+                .unwrap()
+                .values,
+            vec![0.0, 0.1, 0.2, 0.3]
+        );
+        assert_eq!(
+            Knob::parse("disturbances.actuation_error.dy").unwrap(),
+            Knob::ActuationDy
+        );
+    }
+}

@@ -43,6 +43,8 @@ pub(crate) const GOAL: RGBColor = RGBColor(220, 30, 30);
 pub(crate) const BLUE: RGBColor = RGBColor(31, 100, 200);
 pub(crate) const RED: RGBColor = RGBColor(214, 39, 40);
 pub(crate) const GREEN: RGBColor = RGBColor(30, 150, 30);
+/// Colours of curves that are neither reactive nor open loop.
+pub(crate) const PALETTE_EXTRA: [RGBColor; 5] = PALETTE;
 const PALETTE: [RGBColor; 5] = [
     RGBColor(148, 103, 189),
     RGBColor(255, 127, 14),

@@ -4,8 +4,10 @@
 mod common;
 mod coverage;
 mod run;
+mod sweep;
 
 pub use coverage::{
     COVERAGE_COLUMNS, COVERAGE_ROWS, Coverage, MAX_SPEEDS, SliceCoverage, coverage_figures,
 };
 pub use run::{CrossSection, RunFigure, Trajectory, cross_sections_for_run, run_figure};
+pub use sweep::{SweepFigure, SweepSeries, sweep_figure};

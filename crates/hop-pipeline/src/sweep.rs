@@ -1,0 +1,547 @@
+//! Parameter sweeps: success rates of the reactive and open-loop controllers over a grid of
+//! disturbance values, many seeded trials per grid point, with 95 % Wilson intervals.
+//!
+//! Trial `t` of every grid point uses the disturbance seed `scenario seed + t` (common random
+//! numbers across the grid). Its start apex is drawn (ChaCha8 from that seed, stream 1) uniformly
+//! within `start_spread` of the scenario's start; with `disturbances.sensed_height_error > 0` it
+//! gets its own sensed map ([`perturbed_sensed`], stream 2) and so its own policies, graph and
+//! plan. Trials run in parallel (rayon) and their results are collected in trial order: a sweep
+//! does not depend on the number of threads.
+
+use hop_dynamics::{Apex, Real};
+use hop_executive::{Executive, OpenLoop};
+use hop_graph::GraphOptions;
+use hop_scenario::Scenario;
+use hop_sim::{CrashCause, Disturbances, Outcome, Run, simulate};
+use hop_terrain::{PieceSpec, Surface, Terrain};
+use rand::{Rng, SeedableRng};
+use rayon::prelude::*;
+
+use crate::{Error, Prepared, Result, ideal_controls, prepare};
+
+/// A disturbance a sweep can vary, named by its field path in the scenario schema.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Knob {
+    /// `disturbances.wind.constant`, N.
+    WindConstant,
+    /// `disturbances.wind.gust_amplitude`, N.
+    GustAmplitude,
+    /// `disturbances.measurement_noise`: all three standard deviations (m, m, m/s) at once.
+    Noise,
+    /// `disturbances.measurement_noise.y`, m.
+    NoiseY,
+    /// `disturbances.measurement_noise.z`, m.
+    NoiseZ,
+    /// `disturbances.measurement_noise.yd`, m/s.
+    NoiseYd,
+    /// `disturbances.actuation_error.k` (relative).
+    ActuationK,
+    /// `disturbances.actuation_error.theta`, rad.
+    ActuationTheta,
+    /// `disturbances.actuation_error.dy`, m.
+    ActuationDy,
+    /// `disturbances.sensed_height_error`, m (a new sensed map per trial).
+    SensedHeightError,
+}
+
+impl Knob {
+    /// Every knob with its field path.
+    pub const ALL: [(Knob, &'static str); 10] = [
+        (Knob::WindConstant, "disturbances.wind.constant"),
+        (Knob::GustAmplitude, "disturbances.wind.gust_amplitude"),
+        (Knob::Noise, "disturbances.measurement_noise"),
+        (Knob::NoiseY, "disturbances.measurement_noise.y"),
+        (Knob::NoiseZ, "disturbances.measurement_noise.z"),
+        (Knob::NoiseYd, "disturbances.measurement_noise.yd"),
+        (Knob::ActuationK, "disturbances.actuation_error.k"),
+        (Knob::ActuationTheta, "disturbances.actuation_error.theta"),
+        (Knob::ActuationDy, "disturbances.actuation_error.dy"),
+        (Knob::SensedHeightError, "disturbances.sensed_height_error"),
+    ];
+
+    /// The knob of a field path; the error lists the known paths.
+    pub fn parse(path: &str) -> Result<Knob> {
+        Knob::ALL
+            .iter()
+            .find(|(_, name)| *name == path.trim())
+            .map(|(k, _)| *k)
+            .ok_or_else(|| {
+                let known: Vec<&str> = Knob::ALL.iter().map(|(_, n)| *n).collect();
+                Error::Sweep(format!(
+                    "unknown quantity `{path}`; known: {}",
+                    known.join(", ")
+                ))
+            })
+    }
+
+    /// The field path.
+    pub fn path(self) -> &'static str {
+        Knob::ALL
+            .iter()
+            .find(|(k, _)| *k == self)
+            .map_or("", |(_, n)| *n)
+    }
+
+    /// Sets the quantity in `scenario` to `value`.
+    pub fn apply(self, scenario: &mut Scenario, value: Real) {
+        let d = &mut scenario.disturbances;
+        match self {
+            Knob::WindConstant => d.wind.constant = value,
+            Knob::GustAmplitude => d.wind.gust_amplitude = value,
+            Knob::Noise => {
+                d.measurement.y = value;
+                d.measurement.z = value;
+                d.measurement.yd = value;
+            }
+            Knob::NoiseY => d.measurement.y = value,
+            Knob::NoiseZ => d.measurement.z = value,
+            Knob::NoiseYd => d.measurement.yd = value,
+            Knob::ActuationK => d.actuation.k = value,
+            Knob::ActuationTheta => d.actuation.theta = value,
+            Knob::ActuationDy => d.actuation.dy = value,
+            Knob::SensedHeightError => scenario.sensed_height_error = value,
+        }
+    }
+
+    /// Whether every value is allowed (finite; non-negative except the constant wind).
+    fn accepts(self, value: Real) -> bool {
+        value.is_finite() && (self == Knob::WindConstant || value >= 0.0)
+    }
+}
+
+/// One varied quantity and its values: `NAME=FROM:TO:STEPS`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vary {
+    /// The quantity.
+    pub knob: Knob,
+    /// Its values, `STEPS` evenly spaced from `FROM` to `TO` (both included).
+    pub values: Vec<Real>,
+}
+
+/// The most grid values one `--vary` may ask for.
+pub const MAX_STEPS: usize = 1000;
+
+impl Vary {
+    /// Parses `NAME=FROM:TO:STEPS` (STEPS >= 1; with 1 only `FROM`).
+    pub fn parse(text: &str) -> Result<Vary> {
+        let bad = |why: &str| Error::Sweep(format!("--vary `{text}`: {why}"));
+        let (name, range) = text
+            .split_once('=')
+            .ok_or_else(|| bad("expected NAME=FROM:TO:STEPS"))?;
+        let knob = Knob::parse(name)?;
+        let parts: Vec<&str> = range.split(':').collect();
+        let [from, to, steps] = parts[..] else {
+            return Err(bad("expected FROM:TO:STEPS after `=`"));
+        };
+        let number = |s: &str| {
+            s.trim()
+                .parse::<Real>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(&format!("`{s}` is not a finite number")))
+        };
+        let (from, to) = (number(from)?, number(to)?);
+        let steps: usize = steps
+            .trim()
+            .parse()
+            .ok()
+            .filter(|n| (1..=MAX_STEPS).contains(n))
+            .ok_or_else(|| bad(&format!("STEPS must be an integer from 1 to {MAX_STEPS}")))?;
+        let values: Vec<Real> = (0..steps)
+            .map(|i| {
+                if steps == 1 {
+                    from
+                } else {
+                    // Rounded to 12 decimals so that 0:0.3:4 gives 0.1, not 0.09999999999999999.
+                    let v = from + (to - from) * i as Real / (steps - 1) as Real;
+                    (v * 1e12).round() / 1e12
+                }
+            })
+            .collect();
+        if let Some(v) = values.iter().find(|v| !knob.accepts(**v)) {
+            return Err(bad(&format!("{} must be >= 0, got {v}", knob.path())));
+        }
+        Ok(Vary { knob, values })
+    }
+}
+
+/// Options of a sweep besides the grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOptions {
+    /// Trials per grid point.
+    pub trials: u64,
+    /// Half-widths `(y, z, yd)` of the box the start apex is drawn from, around the scenario's
+    /// start (m, m, m/s); `None`: every trial starts at the scenario's start.
+    pub start_spread: Option<[Real; 3]>,
+    /// Options of every graph build.
+    pub graph: GraphOptions,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        Self {
+            trials: 100,
+            start_spread: None,
+            graph: GraphOptions::default(),
+        }
+    }
+}
+
+/// The failure kinds a sweep counts, in column order.
+pub const FAILURE_KINDS: [&str; 9] = [
+    "crashed_wall",
+    "crashed_hole",
+    "crashed_off_map",
+    "crashed_stance_shift",
+    "crashed_no_liftoff",
+    "crashed_start_inside",
+    "no_policy",
+    "out_of_hops",
+    "invalid",
+];
+
+/// The failure kind of an outcome (an index into [`FAILURE_KINDS`]); `None` for a success.
+pub fn failure_kind(outcome: &Outcome) -> Option<usize> {
+    Some(match outcome {
+        Outcome::ReachedGoal => return None,
+        Outcome::Crashed { cause, .. } => match cause {
+            CrashCause::Wall { .. } => 0,
+            CrashCause::Hole { .. } => 1,
+            CrashCause::OffMap => 2,
+            CrashCause::StanceShift => 3,
+            CrashCause::NoLiftoff => 4,
+            CrashCause::StartInside => 5,
+        },
+        Outcome::NoPolicy => 6,
+        Outcome::OutOfHops => 7,
+        Outcome::Invalid(_) => 8,
+    })
+}
+
+/// The outcomes of one controller over the trials of a grid point.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Tally {
+    /// Trials run.
+    pub trials: u64,
+    /// Trials that reached the goal.
+    pub successes: u64,
+    /// Sum of the hops of the successful trials.
+    pub success_hops: u64,
+    /// Count of each failure kind, in [`FAILURE_KINDS`] order.
+    pub failures: [u64; FAILURE_KINDS.len()],
+}
+
+impl Tally {
+    fn add(&mut self, run: &Run) {
+        self.trials += 1;
+        match failure_kind(&run.outcome) {
+            None => {
+                self.successes += 1;
+                self.success_hops += run.hops() as u64;
+            }
+            Some(k) => self.failures[k] += 1,
+        }
+    }
+
+    /// Success rate `successes / trials` (0 without trials).
+    pub fn rate(&self) -> Real {
+        if self.trials == 0 {
+            0.0
+        } else {
+            self.successes as Real / self.trials as Real
+        }
+    }
+
+    /// The 95 % Wilson score interval of the success rate, `z = 1.96`:
+    /// `(p + z²/2n ± z sqrt(p (1 - p) / n + z² / 4n²)) / (1 + z²/n)`; `(0, 1)` without trials.
+    pub fn wilson(&self) -> (Real, Real) {
+        wilson(self.successes, self.trials, 1.959_963_984_540_054)
+    }
+
+    /// Mean hops of the successful trials (`NaN` when none succeeded).
+    pub fn mean_hops(&self) -> Real {
+        if self.successes == 0 {
+            Real::NAN
+        } else {
+            self.success_hops as Real / self.successes as Real
+        }
+    }
+}
+
+/// The Wilson score interval of `successes` of `n` at the normal quantile `z`.
+pub fn wilson(successes: u64, n: u64, z: Real) -> (Real, Real) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    let n = n as Real;
+    let p = successes as Real / n;
+    let z2 = z * z;
+    let denominator = 1.0 + z2 / n;
+    let centre = (p + z2 / (2.0 * n)) / denominator;
+    let half = z / denominator * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
+    ((centre - half).max(0.0), (centre + half).min(1.0))
+}
+
+/// One grid point of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPoint {
+    /// The value of each varied quantity, in the order of the sweep's `varies`.
+    pub values: Vec<Real>,
+    /// The reactive controller.
+    pub reactive: Tally,
+    /// The open-loop replay of the ideal run.
+    pub open_loop: Tally,
+}
+
+/// A finished sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    /// Field paths of the varied quantities.
+    pub names: Vec<String>,
+    /// Trials per point.
+    pub trials: u64,
+    /// The grid points, the last quantity varying fastest.
+    pub points: Vec<SweepPoint>,
+}
+
+/// The sensed terrain of `scenario` with every ground piece's height shifted by an amount drawn
+/// uniformly in `[-e, e]`, `e = scenario.sensed_height_error` (ChaCha8 from `seed`, stream 2);
+/// holes keep their floors. The sensed terrain itself when `e = 0`.
+pub fn perturbed_sensed(scenario: &Scenario, seed: u64) -> Terrain {
+    let e = scenario.sensed_height_error;
+    if !(e > 0.0) {
+        return scenario.sensed.clone();
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(2);
+    let specs: Vec<PieceSpec> = scenario
+        .sensed
+        .pieces()
+        .iter()
+        .map(|p| PieceSpec {
+            start: p.start,
+            end: p.end,
+            height: match p.surface {
+                Surface::Ground => p.height + rng.random_range(-e..=e),
+                Surface::Hole => p.height,
+            },
+            surface: p.surface,
+        })
+        .collect();
+    // Shifted heights keep the pieces contiguous and finite: the terrain stays valid.
+    Terrain::new(&specs).unwrap_or_else(|_| scenario.sensed.clone())
+}
+
+/// The start apex of a trial: the scenario's start moved by a uniform draw within `spread`
+/// (ChaCha8 from `seed`, stream 1).
+pub fn trial_start(start: Apex, spread: Option<[Real; 3]>, seed: u64) -> Apex {
+    let Some([sy, sz, syd]) = spread else {
+        return start;
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(1);
+    let mut draw = |s: Real| {
+        if s > 0.0 {
+            rng.random_range(-s..=s)
+        } else {
+            0.0
+        }
+    };
+    Apex::new(start.y + draw(sy), start.z + draw(sz), start.yd + draw(syd))
+}
+
+/// One trial's two runs from `start` under `disturbances`, over a prepared plan.
+fn trial(prepared: &Prepared, start: Apex, disturbances: &Disturbances) -> (Run, Run) {
+    let s = &prepared.scenario;
+    let policies = &prepared.generated.policies;
+    let mut executive = Executive::new(&prepared.model, policies, &prepared.plan);
+    let reactive = simulate(
+        &s.params,
+        &s.actual,
+        start,
+        &mut executive,
+        disturbances,
+        &s.sim,
+    );
+    let mut open = OpenLoop::new(ideal_controls(&prepared.ideal_run()));
+    let open_loop = simulate(&s.params, &s.actual, start, &mut open, disturbances, &s.sim);
+    (reactive, open_loop)
+}
+
+/// Runs the sweep: for every grid point of `varies` (none: the scenario as it is), `trials`
+/// trials of the reactive and open-loop controllers. `progress` is called once per trial.
+pub fn sweep(
+    scenario: &Scenario,
+    varies: &[Vary],
+    options: &SweepOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Sweep> {
+    if options.trials == 0 {
+        return Err(Error::Sweep("--trials must be at least 1".to_string()));
+    }
+    if let Some(s) = options.start_spread {
+        if s.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
+            return Err(Error::Sweep(format!(
+                "start spread must be finite and >= 0, got {s:?}"
+            )));
+        }
+    }
+    // The grid, the last quantity varying fastest.
+    let mut grid: Vec<Vec<Real>> = vec![Vec::new()];
+    for v in varies {
+        grid = grid
+            .into_iter()
+            .flat_map(|prefix| {
+                v.values.iter().map(move |&x| {
+                    let mut p = prefix.clone();
+                    p.push(x);
+                    p
+                })
+            })
+            .collect();
+    }
+    let base_seed = scenario.disturbances.seed;
+    let mut points = Vec::with_capacity(grid.len());
+    for values in grid {
+        let mut s = scenario.clone();
+        for (v, &x) in varies.iter().zip(&values) {
+            v.knob.apply(&mut s, x);
+        }
+        let per_map = s.sensed_height_error > 0.0;
+        // One plan for every trial unless each trial senses its own map.
+        let shared = if per_map {
+            None
+        } else {
+            Some(prepare(s.clone(), &options.graph, &|| {})?)
+        };
+        let runs: Vec<Result<(Run, Run)>> = (0..options.trials)
+            .into_par_iter()
+            .map(|t| {
+                let seed = base_seed.wrapping_add(t);
+                let disturbances = Disturbances {
+                    seed,
+                    ..s.disturbances.clone()
+                };
+                let start = trial_start(s.start, options.start_spread, seed);
+                let out = match &shared {
+                    Some(prepared) => Ok(trial(prepared, start, &disturbances)),
+                    None => {
+                        let mut own = s.clone();
+                        own.sensed = perturbed_sensed(&s, seed);
+                        own.sensed_height_error = 0.0;
+                        prepare(own, &options.graph, &|| {})
+                            .map(|prepared| trial(&prepared, start, &disturbances))
+                    }
+                };
+                progress();
+                out
+            })
+            .collect();
+        let mut point = SweepPoint {
+            values,
+            reactive: Tally::default(),
+            open_loop: Tally::default(),
+        };
+        for r in runs {
+            let (reactive, open_loop) = r?;
+            point.reactive.add(&reactive);
+            point.open_loop.add(&open_loop);
+        }
+        points.push(point);
+    }
+    Ok(Sweep {
+        names: varies.iter().map(|v| v.knob.path().to_string()).collect(),
+        trials: options.trials,
+        points,
+    })
+}
+
+impl Sweep {
+    /// The column names of [`Sweep::rows`] and the CSV.
+    pub fn header(&self) -> Vec<String> {
+        let mut h = self.names.clone();
+        for c in [
+            "controller",
+            "trials",
+            "successes",
+            "success_rate",
+            "wilson_lo",
+            "wilson_hi",
+            "mean_hops",
+        ] {
+            h.push(c.to_string());
+        }
+        h.extend(FAILURE_KINDS.iter().map(|k| k.to_string()));
+        h
+    }
+
+    /// One row per grid point and controller (reactive first), as text cells.
+    pub fn rows(&self) -> Vec<Vec<String>> {
+        let mut rows = Vec::new();
+        for p in &self.points {
+            for (label, t) in [("reactive", &p.reactive), ("open_loop", &p.open_loop)] {
+                let mut row: Vec<String> = p.values.iter().map(|v| format!("{v}")).collect();
+                let (lo, hi) = t.wilson();
+                let mean = t.mean_hops();
+                row.push(label.to_string());
+                row.push(t.trials.to_string());
+                row.push(t.successes.to_string());
+                row.push(format!("{:.4}", t.rate()));
+                row.push(format!("{lo:.4}"));
+                row.push(format!("{hi:.4}"));
+                row.push(if mean.is_finite() {
+                    format!("{mean:.2}")
+                } else {
+                    String::new()
+                });
+                row.extend(t.failures.iter().map(|n| n.to_string()));
+                rows.push(row);
+            }
+        }
+        rows
+    }
+
+    /// The results as a plain-text table (columns aligned).
+    pub fn table(&self) -> String {
+        let header = self.header();
+        let rows = self.rows();
+        let widths: Vec<usize> = (0..header.len())
+            .map(|c| {
+                rows.iter()
+                    .map(|r| r[c].len())
+                    .chain([header[c].len()])
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let line = |cells: &[String]| {
+            cells
+                .iter()
+                .zip(&widths)
+                .map(|(c, w)| format!("{c:>w$}"))
+                .collect::<Vec<_>>()
+                .join("  ")
+        };
+        let mut out = line(&header);
+        for r in &rows {
+            out.push('\n');
+            out += &line(r);
+        }
+        out.push('\n');
+        out
+    }
+
+    /// The results as CSV (a header line, then [`Sweep::rows`]).
+    pub fn csv(&self) -> Result<String> {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        let fail = |e: csv::Error| Error::Sweep(format!("csv: {e}"));
+        w.write_record(self.header()).map_err(fail)?;
+        for r in self.rows() {
+            w.write_record(r).map_err(fail)?;
+        }
+        let bytes = w
+            .into_inner()
+            .map_err(|e| Error::Sweep(format!("csv: {e}")))?;
+        String::from_utf8(bytes).map_err(|e| Error::Sweep(format!("csv: {e}")))
+    }
+}
