@@ -81,7 +81,11 @@ pub fn write_run_outputs(
             scenario: &s.name,
             policies,
             instances: &instances,
-            runs: &[("reactive", &runs.reactive), ("open_loop", &runs.open_loop)],
+            runs: &[
+                ("ideal", &runs.ideal),
+                ("reactive", &runs.reactive),
+                ("open_loop", &runs.open_loop),
+            ],
         };
         write_file(trace, &trace_json(&input), "trace")?;
     }

@@ -8,6 +8,16 @@
 //! Frames and conventions: `y` is horizontal (east positive), `z` is vertical (up positive,
 //! absolute, metres). An apex state is `X = (y, z, yd)` with zero vertical speed. Velocities are
 //! `(vy, vz)`; at touchdown `vz < 0`.
+//!
+//! ```
+//! use hop_dynamics::{Apex, Params, deadbeat, return_map};
+//! let params = Params::default();
+//! // From an apex 0.8 m above a virtual surface at 0.4 m, to the next apex 0.5 m forward.
+//! let (now, goal) = (Apex::new(0.0, 1.2, 0.5), Apex::new(0.5, 1.1, 0.5));
+//! let u = deadbeat(&params, &now, &goal, 0.4).unwrap();
+//! let next = return_map(&params, &now, &u, 0.4).unwrap();
+//! assert!(next.max_abs_diff(&goal) < 1e-9);
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)

@@ -3,6 +3,12 @@
 //!
 //! Only dev-dependencies use this crate; a test that `scenarios/fig7.ron` holds the same terrain
 //! lives in `hop-pipeline`.
+//!
+//! ```
+//! let terrain = hop_fixtures::paper_terrain();
+//! assert_eq!(terrain.pieces().len(), 12);
+//! assert_eq!(terrain.extent(), (0.0, 11.5));
+//! ```
 
 use hop_dynamics::Apex;
 use hop_terrain::{PieceSpec, Terrain};

@@ -9,6 +9,19 @@
 //! inside `D(j)`, which the planner uses as the goal point of `i` (the "maximally safe" choice).
 //!
 //! The crate knows policies and their regions; it knows nothing of goals, priorities or runs.
+//!
+//! ```
+//! use hop_dynamics::Params;
+//! use hop_graph::{GraphOptions, build};
+//! use hop_regions::{GenerationParams, Model, generate};
+//! use hop_terrain::{PieceSpec, Terrain};
+//! let ground = Terrain::new(&[PieceSpec::ground(0.0, 2.0, 0.0)]).unwrap();
+//! let model = Model::new(Params::default(), &ground);
+//! let params = GenerationParams { section_length: 0.5, ..GenerationParams::default() };
+//! let policies = generate(&model, &params).unwrap().policies;
+//! let graph = build(&model, &policies, &GraphOptions::default(), &|| {});
+//! assert!(!graph.edges().is_empty());
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)

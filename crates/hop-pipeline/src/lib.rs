@@ -5,6 +5,22 @@
 //!   disturbance), whose applied controls make the open-loop plan;
 //! - the **reactive** run: the executive, deciding at every measured apex;
 //! - the **open-loop** run: the ideal run's controls replayed whatever the state.
+//!
+//! ```
+//! let text = r#"Scenario(
+//!     name: "flat",
+//!     model: (mass: 1.0, gravity: 9.81, leg_length: 0.4),
+//!     terrain: [Ground(start: 0.0, end: 2.0, height: 0.0)],
+//!     policies: (section_length: 0.5),
+//!     start: (y: 0.3, z: 1.2, yd: 0.0),
+//!     goal: (y: 1.5, z: 0.7, yd: 0.0),
+//! )"#;
+//! let scenario = hop_scenario::load("flat.ron", text).unwrap();
+//! let mut prepared = hop_pipeline::Prepared::new(scenario).unwrap();
+//! assert!(prepared.in_global_domain(&prepared.scenario.start));
+//! let runs = prepared.simulate();
+//! assert!(runs.reactive.outcome.is_success());
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)

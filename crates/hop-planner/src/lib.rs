@@ -12,6 +12,22 @@
 //! paper's FIFO version and gives the same priorities.
 //!
 //! The planner knows policies, their regions and the graph; nothing of simulation or runtime.
+//!
+//! ```
+//! use hop_dynamics::{Apex, Params};
+//! use hop_graph::{GraphOptions, build};
+//! use hop_planner::{PlannerOptions, plan};
+//! use hop_regions::{GenerationParams, Model, generate};
+//! use hop_terrain::{PieceSpec, Terrain};
+//! let ground = Terrain::new(&[PieceSpec::ground(0.0, 2.0, 0.0)]).unwrap();
+//! let model = Model::new(Params::default(), &ground);
+//! let params = GenerationParams { section_length: 0.5, ..GenerationParams::default() };
+//! let policies = generate(&model, &params).unwrap().policies;
+//! let graph = build(&model, &policies, &GraphOptions::default(), &|| {});
+//! let goal = Apex::new(1.5, 0.7, 0.0);
+//! let plan = plan(&model, &policies, &graph, &goal, &PlannerOptions::default()).unwrap();
+//! assert!(plan.in_global_domain(&model, &policies, &Apex::new(0.3, 1.2, 0.0)));
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)

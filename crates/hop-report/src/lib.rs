@@ -13,6 +13,17 @@
 //!   (documented in `docs/trace.md`).
 //! - [`run_figure`], [`coverage_figures`]: the figures (documented in `docs/figures.md`).
 //! - [`raster`]: the grid rasteriser behind the region drawings.
+//!
+//! ```
+//! use hop_dynamics::Params;
+//! use hop_regions::{GenerationParams, Model, generate};
+//! use hop_terrain::{PieceSpec, Terrain};
+//! let ground = Terrain::new(&[PieceSpec::ground(0.0, 2.0, 0.0)]).unwrap();
+//! let generated = generate(&Model::new(Params::default(), &ground), &GenerationParams::default())
+//!     .unwrap();
+//! let summary = hop_report::policy_summary(&generated);
+//! assert!(summary.contains("288"), "{summary}");
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)

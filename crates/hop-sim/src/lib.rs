@@ -8,6 +8,19 @@
 //!
 //! Frames: `y` horizontal (east positive), `z` vertical (up, absolute), time `t` absolute from the
 //! start apex at `t = 0`.
+//!
+//! ```
+//! use hop_dynamics::{Apex, Control, Params};
+//! use hop_sim::{Disturbances, ReplayController, SimConfig, simulate};
+//! use hop_terrain::{PieceSpec, Terrain};
+//! let ground = Terrain::new(&[PieceSpec::ground(0.0, 5.0, 0.0)]).unwrap();
+//! let config = SimConfig { max_hops: 3, ..SimConfig::default() };
+//! // Bounce in place: k = 1, theta = 0, no stance shift.
+//! let mut controller = ReplayController::new(vec![Control::new(1.0, 0.0, 0.0); 3]);
+//! let start = Apex::new(1.0, 1.2, 0.0);
+//! let run = simulate(&Params::default(), &ground, start, &mut controller, &Disturbances::default(), &config);
+//! assert_eq!(run.hops(), 3);
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)

@@ -200,6 +200,14 @@ pub fn run_figure(fig: &RunFigure<'_>) -> Result<String> {
         if sensed_differs {
             let lines = common::differing_outline(fig.actual, fig.sensed);
             common::draw_dashed(&mut chart, &lines, &view, SENSED_LINE.stroke_width(2))?;
+            // The planner's virtual surface: the sensed ground raised by l0.
+            let sensed_virtual = common::ground_lines(fig.sensed, l0);
+            common::draw_dashed(
+                &mut chart,
+                &sensed_virtual,
+                &view,
+                SENSED_LINE.stroke_width(1),
+            )?;
         }
         let virtual_lines = common::ground_lines(fig.actual, l0);
         common::draw_lines(
@@ -223,6 +231,10 @@ pub fn run_figure(fig: &RunFigure<'_>) -> Result<String> {
         }
         if sensed_differs {
             entries.push(("sensed ground".into(), Glyph::Dashed(SENSED_LINE, 2)));
+            entries.push((
+                "sensed virtual surface".into(),
+                Glyph::Dashed(SENSED_LINE, 1),
+            ));
         }
         entries.push((
             "virtual surface (ground + l0)".into(),
