@@ -73,7 +73,7 @@ fn check_fails_with_line_and_column_on_a_malformed_file_and_goes_on() {
 }
 
 #[test]
-fn policies_reports_960_on_the_40_section_scenario() {
+fn policies_reports_1440_on_the_40_section_scenario() {
     let dir = scratch("policies");
     let json = dir.join("policies.json");
     let out = xtask(&[
@@ -84,7 +84,7 @@ fn policies_reports_960_on_the_40_section_scenario() {
     ]);
     let t = text(&out);
     assert!(out.status.success(), "{t}");
-    assert!(t.contains("960 policies over 40 sections"), "{t}");
+    assert!(t.contains("1440 policies over 40 sections"), "{t}");
     let table: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let rows = table.as_array().unwrap();
@@ -111,7 +111,7 @@ fn run_prints_the_table_and_writes_figure_and_trace() {
     ]);
     let t = text(&out);
     assert!(out.status.success(), "{t}");
-    assert!(t.contains("960 policies on 40 sections"), "{t}");
+    assert!(t.contains("1440 policies on 40 sections"), "{t}");
     let row = |label: &str| {
         t.lines()
             .find(|l| l.starts_with(label))
@@ -125,7 +125,7 @@ fn run_prints_the_table_and_writes_figure_and_trace() {
     let trace: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&trace).unwrap()).unwrap();
     let policies = trace["policies"].as_array().unwrap();
-    assert_eq!(policies.len(), 960);
+    assert_eq!(policies.len(), 1440);
     for field in [
         "id", "name", "kind", "y_start", "y_end", "height", "k", "theta", "dy", "priority", "goal",
     ] {
@@ -136,15 +136,16 @@ fn run_prints_the_table_and_writes_figure_and_trace() {
         .iter()
         .map(|r| r["controller"].as_str().unwrap())
         .collect();
-    assert_eq!(controllers, ["reactive", "open_loop"]);
+    assert_eq!(controllers, ["ideal", "reactive", "open_loop"]);
     assert_eq!(runs[0]["outcome"], "reached_goal");
-    assert_eq!(runs[1]["outcome"], "crashed");
+    assert_eq!(runs[1]["outcome"], "reached_goal");
+    assert_eq!(runs[2]["outcome"], "crashed");
     let first = &runs[0]["apexes"][0];
     for field in ["state", "measured", "policy", "control", "touchdown"] {
         assert!(first.get(field).is_some(), "apex field {field}");
     }
     assert!(
-        runs[1]["apexes"][0]["policy"].is_null(),
+        runs[2]["apexes"][0]["policy"].is_null(),
         "open loop has no policy"
     );
 }

@@ -501,13 +501,19 @@ impl Policy {
         // y = y_td - vy w / g; vy w over S lies in the product of the two ranges.
         let products = [vy.lo * w.lo, vy.lo * w.hi, vy.hi * w.lo, vy.hi * w.hi];
         let (p_lo, p_hi) = min_max(&products);
+        // Grown by a few BOUND_SLACK so that the states `domain_contains` admits on a bound
+        // (and round-off in the box's own formulas) stay inside.
+        let m = 10.0 * BOUND_SLACK;
         Some(Aabb {
-            y: Interval::new(self.section.start - p_hi / g, self.section.end - p_lo / g),
-            z: Interval::new(
-                self.surface_height + w.lo * w.lo / (2.0 * g),
-                self.surface_height + w.hi * w.hi / (2.0 * g),
+            y: Interval::new(
+                self.section.start - p_hi / g - m,
+                self.section.end - p_lo / g + m,
             ),
-            yd: vy,
+            z: Interval::new(
+                self.surface_height + w.lo * w.lo / (2.0 * g) - m,
+                self.surface_height + w.hi * w.hi / (2.0 * g) + m,
+            ),
+            yd: Interval::new(vy.lo - m, vy.hi + m),
         })
     }
 

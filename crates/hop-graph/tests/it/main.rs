@@ -81,9 +81,10 @@ fn every_edge_holds_an_exact_witness() {
             );
             assert_eq!(
                 e.depth.to_bits(),
-                to.safety_depth(&w.model, &x).to_bits(),
-                "{name}: depth is not the safety depth"
+                hop_regions::handover_safety(&w.model, from, to, &x).to_bits(),
+                "{name}: depth is not the hand-over safety"
             );
+            assert!(e.depth <= to.safety_depth(&w.model, &x));
             assert!(
                 e.depth <= to.domain_depth(&w.model, &x),
                 "{name}: safety depth beyond the domain depth"

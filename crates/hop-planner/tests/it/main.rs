@@ -291,7 +291,7 @@ fn infeasible_goals_are_rejected() {
         ("underground", Apex::new(10.6, -0.5, 0.0)),
         ("below the virtual surface", Apex::new(10.6, 0.3, 0.0)),
         ("off the map", Apex::new(20.0, 1.0, 0.0)),
-        ("far too high", Apex::new(10.6, 9.0, 0.0)),
+        ("far too high", Apex::new(10.6, 20.0, 0.0)),
         ("far too fast", Apex::new(10.6, 1.0, 6.0)),
         (
             "deep in the hole of the second gap",

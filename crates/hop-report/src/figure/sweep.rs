@@ -91,7 +91,7 @@ pub fn sweep_figure(fig: &SweepFigure) -> Result<String> {
         }
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
+            .position(SeriesLabelPosition::MiddleRight)
             .label_font((FONT, 15))
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK.mix(0.4))

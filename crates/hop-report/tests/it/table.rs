@@ -50,16 +50,16 @@ fn policy_table_has_every_field() {
 fn summary_counts_kinds_levels_sections_and_skips() {
     let f = fixture();
     let s = policy_summary(&f.generated);
-    assert_eq!(f.generated.sections.len(), 8);
-    assert!(s.contains("192 policies over 8 sections"), "{s}");
-    for kind in ["ff 32", "bb 32", "fb 32", "bf 32", "fs 32", "bs 32"] {
+    // 1.1 m: ceil(4.4) = 5 sections of 0.22 m; 1.0 m: 4 sections; six kinds times six levels.
+    assert_eq!(f.generated.sections.len(), 9);
+    assert!(s.contains("324 policies over 9 sections"), "{s}");
+    for kind in ["ff 54", "bb 54", "fb 54", "bf 54", "fs 54", "bs 54"] {
         assert!(s.contains(kind), "missing {kind}: {s}");
     }
-    for level in ["e0 48", "e1 48", "e2 48", "e3 48"] {
+    for level in ["e0 54", "e1 54", "e2 54", "e3 54", "e4 54", "e5 54"] {
         assert!(s.contains(level), "missing {level}: {s}");
     }
-    assert!(s.contains("s0-s3"), "{s}");
-    assert!(s.contains("s4-s7"), "{s}");
-    assert!(s.contains("skipped: 2 stretches"), "{s}");
-    assert!(s.contains("remainder of 0.100 m"), "{s}");
+    assert!(s.contains("s0-s4"), "{s}");
+    assert!(s.contains("s5-s8"), "{s}");
+    assert!(s.contains("skipped: none"), "{s}");
 }

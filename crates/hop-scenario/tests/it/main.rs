@@ -203,7 +203,15 @@ fn example_loads_with_the_expected_library_values() {
     assert!(s.sensed_given);
     assert_eq!(s.sensed.pieces()[2].height, 0.3 - 1.0);
     assert_eq!(s.sensed.pieces()[2].surface, Hole);
-    assert_eq!(s.generation, GenerationParams::default());
+    // The example spells out the paper's envelope, narrower than the defaults.
+    let paper = GenerationParams {
+        apex_height: hop_dynamics::Interval::new(0.2, 3.0),
+        energy_levels: [(0.2, 0.7), (0.5, 1.3), (1.0, 2.2), (1.8, 3.0)]
+            .map(|(lo, hi)| hop_dynamics::Interval::new(lo, hi))
+            .to_vec(),
+        ..GenerationParams::default()
+    };
+    assert_eq!(s.generation, paper);
     assert_eq!(s.start, Apex::new(0.2, 1.2, 0.0));
     assert_eq!(s.goal, Apex::new(4.75, 0.5, 0.0));
     assert_eq!(

@@ -231,14 +231,15 @@ fn start_and_goal_off_the_map() {
 
 #[test]
 fn goal_out_of_the_policies_reach() {
-    // 0.1 m above the virtual surface (apex heights start at 0.2), and faster than 2.5 m/s.
+    // 0.02 m above the virtual surface (apex heights start at 0.05), 3.8 m above it (they end at
+    // 3.5), and faster than 2.5 m/s.
     assert_snapshot!(
         "goal_too_low",
-        problems(&[("goal", "(y: 3.5, z: 0.8, yd: 0.0)")])
+        problems(&[("goal", "(y: 3.5, z: 0.72, yd: 0.0)")])
     );
     assert_snapshot!(
         "goal_too_high",
-        problems(&[("goal", "(y: 3.5, z: 4.0, yd: 0.0)")])
+        problems(&[("goal", "(y: 3.5, z: 4.5, yd: 0.0)")])
     );
     assert_snapshot!(
         "goal_too_fast",
