@@ -88,8 +88,8 @@ fn policies_reports_1440_on_the_40_section_scenario() {
     let table: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let rows = table.as_array().unwrap();
-    assert_eq!(rows.len(), 960);
-    assert_eq!(rows[17 * 24 + 2]["name"], "s17.ff.e2");
+    assert_eq!(rows.len(), 1440);
+    assert_eq!(rows[17 * 36 + 2]["name"], "s17.ff.e2");
     for field in [
         "id", "name", "section", "kind", "level", "speed_in", "energy", "h_min", "k", "theta", "dy",
     ] {

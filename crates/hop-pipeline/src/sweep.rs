@@ -188,7 +188,7 @@ impl Default for SweepOptions {
 }
 
 /// The failure kinds a sweep counts, in column order.
-pub const FAILURE_KINDS: [&str; 9] = [
+pub const FAILURE_KINDS: [&str; 10] = [
     "crashed_wall",
     "crashed_hole",
     "crashed_off_map",
@@ -198,7 +198,11 @@ pub const FAILURE_KINDS: [&str; 9] = [
     "no_policy",
     "out_of_hops",
     "invalid",
+    "no_plan",
 ];
+
+/// Index of `no_plan` in [`FAILURE_KINDS`]: the trial's own sensed map admits no plan to the goal.
+const NO_PLAN: usize = 9;
 
 /// The failure kind of an outcome (an index into [`FAILURE_KINDS`]); `None` for a success.
 pub fn failure_kind(outcome: &Outcome) -> Option<usize> {
@@ -232,6 +236,11 @@ pub struct Tally {
 }
 
 impl Tally {
+    fn add_no_plan(&mut self) {
+        self.trials += 1;
+        self.failures[NO_PLAN] += 1;
+    }
+
     fn add(&mut self, run: &Run) {
         self.trials += 1;
         match failure_kind(&run.outcome) {
@@ -414,7 +423,7 @@ pub fn sweep(
         } else {
             Some(prepare(s.clone(), &options.graph, &|| {})?)
         };
-        let runs: Vec<Result<(Run, Run)>> = (0..options.trials)
+        let runs: Vec<Result<Option<(Run, Run)>>> = (0..options.trials)
             .into_par_iter()
             .map(|t| {
                 let seed = base_seed.wrapping_add(t);
@@ -424,13 +433,17 @@ pub fn sweep(
                 };
                 let start = trial_start(s.start, options.start_spread, seed);
                 let out = match &shared {
-                    Some(prepared) => Ok(trial(prepared, start, &disturbances)),
+                    Some(prepared) => Ok(Some(trial(prepared, start, &disturbances))),
                     None => {
                         let mut own = s.clone();
                         own.sensed = perturbed_sensed(&s, seed);
                         own.sensed_height_error = 0.0;
-                        prepare(own, &options.graph, &|| {})
-                            .map(|prepared| trial(&prepared, start, &disturbances))
+                        match prepare(own, &options.graph, &|| {}) {
+                            Ok(prepared) => Ok(Some(trial(&prepared, start, &disturbances))),
+                            // The goal is out of reach on this trial's map: a failure, not an error.
+                            Err(Error::Planner(_)) => Ok(None),
+                            Err(e) => Err(e),
+                        }
                     }
                 };
                 progress();
@@ -443,9 +456,16 @@ pub fn sweep(
             open_loop: Tally::default(),
         };
         for r in runs {
-            let (reactive, open_loop) = r?;
-            point.reactive.add(&reactive);
-            point.open_loop.add(&open_loop);
+            match r? {
+                Some((reactive, open_loop)) => {
+                    point.reactive.add(&reactive);
+                    point.open_loop.add(&open_loop);
+                }
+                None => {
+                    point.reactive.add_no_plan();
+                    point.open_loop.add_no_plan();
+                }
+            }
         }
         points.push(point);
     }
