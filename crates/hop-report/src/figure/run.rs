@@ -283,18 +283,20 @@ pub fn run_figure(fig: &RunFigure<'_>) -> Result<String> {
             Glyph::Circle(start_colour),
         ));
         if view.contains(fig.goal.y, fig.goal.z) {
+            // A black rim under the marker, then the marker in its legend's colour on top (a
+            // stroked outline drawn over it hid the fill).
             chart
                 .draw_series(std::iter::once(TriangleMarker::new(
                     (fig.goal.y, fig.goal.z),
-                    9,
-                    goal_colour.filled(),
+                    11,
+                    BLACK.filled(),
                 )))
                 .map_err(Error::draw)?;
             chart
                 .draw_series(std::iter::once(TriangleMarker::new(
                     (fig.goal.y, fig.goal.z),
-                    9,
-                    BLACK.stroke_width(1),
+                    8,
+                    goal_colour.filled(),
                 )))
                 .map_err(Error::draw)?;
         }
