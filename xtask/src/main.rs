@@ -13,6 +13,7 @@ mod policies;
 mod run;
 mod slip_deadbeat;
 mod study;
+mod sweep;
 
 /// Reactive footstep planning for a planar spring-mass hopper.
 #[derive(Debug, Parser)]
@@ -34,6 +35,8 @@ enum Cmd {
     Run(run::Args),
     /// Run the reactive and open-loop controllers over many disturbance seeds.
     Study(study::Args),
+    /// Success rates with 95 % intervals over a grid of disturbance values.
+    Sweep(sweep::Args),
     /// Print the performance table (generate, graph, plan, decide) for 960 to 96,000 policies.
     Bench(bench::Args),
     /// Measure the SLIP deadbeat over sampled goal points (ball and SLIP-derived limits).
@@ -54,6 +57,7 @@ fn main() -> ExitCode {
         Cmd::Coverage(args) => coverage::run(&args),
         Cmd::Run(args) => run::run(&args),
         Cmd::Study(args) => study::run(&args),
+        Cmd::Sweep(args) => sweep::run(&args),
         Cmd::Bench(args) => bench::run(&args),
         Cmd::SlipDeadbeat(args) => slip_deadbeat::run(&args),
     };

@@ -90,7 +90,11 @@ pub fn write_run_outputs(
                 })
             })
             .collect();
-        let mut listed = vec![("reactive", &runs.reactive), ("open_loop", &runs.open_loop)];
+        let mut listed = vec![
+            ("ideal", &runs.ideal),
+            ("reactive", &runs.reactive),
+            ("open_loop", &runs.open_loop),
+        ];
         if let Some(m) = &runs.mapping {
             listed.push(("mapping", &m.run));
         }

@@ -12,7 +12,9 @@
 //! yd* T(z*) in [a_j - (a_i + dy_hi), b_j - (b_i + dy_lo)],    T(z*) = s / g + t_d.
 //! ```
 //! The candidate of a node `(yd*, z*)` is the `y*` that centres the touchdown on `j` (clamped into
-//! both intervals); [`try_node`] scores it: both exact membership tests, then its safety depth.
+//! both intervals); [`try_node`] scores it: both exact membership tests, then its safety
+//! (`hop_regions::handover_safety`: the landing's depth in `D(j)` and the flight's clearance to
+//! the terrain, the smaller of the two).
 //! The fast search scores grid nodes through the same function with the goal test split
 //! (`goal_velocity_contains`, a function of the node only, remembered in the source's
 //! [`GoalGrid`]; `goal_position_contains` computed), which answers exactly `goal_contains`.
@@ -57,7 +59,7 @@ use hop_regions::{Model, Policy};
 pub struct Witness {
     /// The apex state, in both sets.
     pub state: Apex,
-    /// `Policy::safety_depth` of `j` at `state`, in `(0, 0.5]`.
+    /// `hop_regions::handover_safety` at `state` (depth in `D(j)` and clearance), in `(0, 0.5]`.
     pub depth: Real,
 }
 
@@ -413,7 +415,7 @@ fn try_node_with(
     (to.domain_contains(model, &x) && goal(&x))
         .then(|| Witness {
             state: x,
-            depth: to.safety_depth(model, &x),
+            depth: hop_regions::handover_safety(model, from, to, &x),
         })
         .filter(|w| w.depth > 0.0)
 }

@@ -5,17 +5,36 @@
 //!   disturbance), whose applied controls make the open-loop plan;
 //! - the **reactive** run: the executive, deciding at every measured apex;
 //! - the **open-loop** run: the ideal run's controls replayed whatever the state.
+//!
+//! ```
+//! let text = r#"Scenario(
+//!     name: "flat",
+//!     model: (mass: 1.0, gravity: 9.81, leg_length: 0.4),
+//!     terrain: [Ground(start: 0.0, end: 2.0, height: 0.0)],
+//!     policies: (section_length: 0.5),
+//!     start: (y: 0.3, z: 1.2, yd: 0.0),
+//!     goal: (y: 1.5, z: 0.7, yd: 0.0),
+//! )"#;
+//! let scenario = hop_scenario::load("flat.ron", text).unwrap();
+//! let mut prepared = hop_pipeline::Prepared::new(scenario).unwrap();
+//! assert!(prepared.in_global_domain(&prepared.scenario.start));
+//! let runs = prepared.simulate();
+//! assert!(runs.reactive.outcome.is_success());
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
+
+mod sweep;
 
 use std::time::{Duration, Instant};
 
 use hop_dynamics::Control;
 use hop_dynamics::Interval;
 use hop_executive::{Decision, Executive, OpenLoop, SlipGait, SlipOpenLoop};
-use hop_graph::{GraphOptions, PreparesGraph};
+pub use hop_graph::GraphOptions;
+use hop_graph::PreparesGraph;
 use hop_mapping::{HopLog, MapOptions, MappingExecutive, MappingSetup, Network};
 use hop_planner::Plan;
 use hop_regions::{Generated, GenerationParams, Model};
@@ -28,6 +47,10 @@ use hop_terrain::{PieceSpec, Surface, Terrain};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
+pub use sweep::{
+    FAILURE_KINDS, Knob, MAX_STEPS, Sweep, SweepOptions, SweepPoint, Tally, Vary, failure_kind,
+    perturbed_sensed, sweep, trial_start, wilson,
+};
 
 /// What can stop a scenario from running. Each variant prints its cause once, in its own
 /// message, and has no separate `source` (so that `{:#}` chains do not print it twice).
@@ -39,6 +62,9 @@ pub enum Error {
     /// The planner could not plan (for example a goal in no feasible goal set).
     #[error("planning: {0}")]
     Planner(hop_planner::Error),
+    /// A sweep's description is meaningless (the message names the argument).
+    #[error("sweep: {0}")]
+    Sweep(String),
 }
 
 impl From<hop_regions::Error> for Error {
@@ -121,12 +147,17 @@ pub struct MappingRun {
 }
 
 /// Generates the policies, builds the graph and plans. `progress` is called once per policy
-/// during the graph construction.
+/// during the graph construction. With `disturbances.sensed_height_error > 0` the planner's map
+/// is first [`perturbed_sensed`] with the scenario's seed.
 pub fn prepare(
-    scenario: Scenario,
+    mut scenario: Scenario,
     graph_options: &GraphOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Prepared> {
+    if scenario.sensed_height_error > 0.0 {
+        scenario.sensed = perturbed_sensed(&scenario, scenario.disturbances.seed);
+        scenario.sensed_height_error = 0.0;
+    }
     let mut timings = Timings::default();
     let mut scenario = scenario;
     let slip_limits = match scenario.plant {
@@ -215,6 +246,17 @@ pub fn sensed_with_error(scenario: &Scenario, seed: u64) -> Terrain {
 }
 
 impl Prepared {
+    /// [`prepare`] with the default graph options and no progress callback.
+    pub fn new(scenario: Scenario) -> Result<Prepared> {
+        prepare(scenario, &GraphOptions::default(), &|| {})
+    }
+
+    /// `x` lies in the global domain: the union of the domains of the plan's instances (exact).
+    pub fn in_global_domain(&self, x: &hop_dynamics::Apex) -> bool {
+        self.plan
+            .in_global_domain(&self.model, &self.generated.policies, x)
+    }
+
     /// Simulates the ideal, reactive and open-loop runs under the scenario's disturbances.
     pub fn simulate(&mut self) -> Runs {
         let t = Instant::now();

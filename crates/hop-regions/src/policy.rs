@@ -30,6 +30,10 @@ use crate::aabb::Aabb;
 use crate::params::Kind;
 use crate::touchdown_set::TouchdownSet;
 
+/// Slack of the envelope bounds in [`Policy::domain_contains`] and [`Policy::goal_contains`]
+/// (m, m/s): far below anything the simulator resolves (it locates events to 1e-9 m).
+pub const BOUND_SLACK: Real = 1e-9;
+
 /// The planner's model of the world: hopper parameters and the *virtual* sensed terrain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
@@ -304,18 +308,20 @@ impl Policy {
         &self.touchdowns
     }
 
-    /// Exact test of `x in D`.
+    /// Exact test of `x in D`. The envelope bounds (speed, minimum height, energy) are compared
+    /// with a slack of [`BOUND_SLACK`], so that a state given exactly on a bound is held despite
+    /// round-off (`0.6 - 0.4 < 0.2`); the touchdown and free-space conditions are exact.
     pub fn domain_contains(&self, model: &Model, x: &Apex) -> bool {
-        if !x.is_finite() || !self.speed_in.contains(x.yd) {
+        if !x.is_finite() || !self.speed_in.contains_with(x.yd, BOUND_SLACK) {
             return false;
         }
         let g = model.gravity();
         let h = x.z - self.surface_height;
-        if !(h >= self.min_height) {
+        if !(h >= self.min_height - BOUND_SLACK && h >= 0.0) {
             return false;
         }
         let equivalent_height = h + x.yd * x.yd / (2.0 * g);
-        if !self.energy.contains(equivalent_height) {
+        if !self.energy.contains_with(equivalent_height, BOUND_SLACK) {
             return false;
         }
         let touchdown_y = x.y + x.yd * (2.0 * h / g).sqrt();
@@ -329,7 +335,10 @@ impl Policy {
 
     /// Exact test of `x in G_f`.
     pub fn goal_contains(&self, model: &Model, x: &Apex) -> bool {
-        if !x.is_finite() || !self.speed_out.contains(x.yd) || self.touchdowns.is_empty() {
+        if !x.is_finite()
+            || !self.speed_out.contains_with(x.yd, BOUND_SLACK)
+            || self.touchdowns.is_empty()
+        {
             return false;
         }
         let params = model.params();
@@ -564,13 +573,19 @@ impl Policy {
         // y = y_td - vy w / g; vy w over S lies in the product of the two ranges.
         let products = [vy.lo * w.lo, vy.lo * w.hi, vy.hi * w.lo, vy.hi * w.hi];
         let (p_lo, p_hi) = min_max(&products);
+        // Grown by a few BOUND_SLACK so that the states `domain_contains` admits on a bound
+        // (and round-off in the box's own formulas) stay inside.
+        let m = 10.0 * BOUND_SLACK;
         Some(Aabb {
-            y: Interval::new(self.section.start - p_hi / g, self.section.end - p_lo / g),
-            z: Interval::new(
-                self.surface_height + w.lo * w.lo / (2.0 * g),
-                self.surface_height + w.hi * w.hi / (2.0 * g),
+            y: Interval::new(
+                self.section.start - p_hi / g - m,
+                self.section.end - p_lo / g + m,
             ),
-            yd: vy,
+            z: Interval::new(
+                self.surface_height + w.lo * w.lo / (2.0 * g) - m,
+                self.surface_height + w.hi * w.hi / (2.0 * g) + m,
+            ),
+            yd: Interval::new(vy.lo - m, vy.hi + m),
         })
     }
 

@@ -13,6 +13,17 @@
 //!   (documented in `docs/trace.md`).
 //! - [`run_figure`], [`coverage_figures`]: the figures (documented in `docs/figures.md`).
 //! - [`raster`]: the grid rasteriser behind the region drawings.
+//!
+//! ```
+//! use hop_dynamics::Params;
+//! use hop_regions::{GenerationParams, Model, generate};
+//! use hop_terrain::{PieceSpec, Terrain};
+//! let ground = Terrain::new(&[PieceSpec::ground(0.0, 2.0, 0.0)]).unwrap();
+//! let generated = generate(&Model::new(Params::default(), &ground), &GenerationParams::default())
+//!     .unwrap();
+//! let summary = hop_report::policy_summary(&generated);
+//! assert!(summary.contains("288"), "{summary}");
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
@@ -27,8 +38,9 @@ mod trace;
 
 pub use error::{Error, Result};
 pub use figure::{
-    Coverage, CrossSection, RunFigure, SliceCoverage, Trajectory, coverage_figures,
-    cross_sections_for_run, residual_figure, run_figure, run_figure_with_legs, slip_legs,
+    Coverage, CrossSection, RunFigure, SliceCoverage, SweepFigure, SweepSeries, Trajectory,
+    coverage_figures, cross_sections_for_run, residual_figure, run_figure, run_figure_with_legs,
+    slip_legs, sweep_figure,
 };
 pub use slip::{SlipHopRow, slip_hop_rows, slip_hop_table};
 pub use table::{BoxRow, PolicyRow, SectionRow, policy_rows, policy_summary, policy_table};

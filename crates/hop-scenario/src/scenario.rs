@@ -55,6 +55,9 @@ pub struct Scenario {
     pub sensing: SensingConfig,
     /// Standard deviation of the random per-piece error of the sensed heights, m (0: none).
     pub sensed_error: Real,
+    /// Bound of the random error of every ground piece's sensed height, m (applied by
+    /// `hop_pipeline::perturbed_sensed`, a new map per seed).
+    pub sensed_height_error: Real,
 }
 
 /// Which executive runs the closed loop.
@@ -249,13 +252,11 @@ impl Scenario {
     /// Number of whole foothold sections of `generation.section_length` that fit on the ground
     /// pieces of the sensed terrain (what the planner discretises).
     pub fn ground_sections(&self) -> usize {
-        let l = self.generation.section_length;
         self.sensed
             .pieces()
             .iter()
             .filter(|p| p.surface == Surface::Ground)
-            // The small slack keeps 1.0 / 0.25 at 4 despite rounding.
-            .map(|p| (p.length() / l + 1e-9).floor() as usize)
+            .map(|p| self.generation.section_count(p.length()))
             .sum()
     }
 

@@ -232,6 +232,7 @@ fn build(
         theta: Interval::new(p.theta.0.max(-FRAC_PI_2), p.theta.1.min(FRAC_PI_2)),
         exit_shift: iv(p.exit_shift),
         stop_shift: iv(p.stop_shift),
+        shift_sign: p.shift_sign.into(),
     };
     let apex = |s: StateDef| Apex::new(s.y, s.z, s.yd);
     let goal = apex(def.goal);
@@ -309,6 +310,7 @@ fn build(
         goal,
         sim,
         disturbances,
+        sensed_height_error: d.sensed_height_error,
         limits: Limits {
             policies: def.limits.policies,
             simulation_steps: def.limits.simulation_steps,
@@ -864,6 +866,11 @@ fn disturbances(c: &mut Checker, def: &ScenarioDef) {
     ] {
         c.non_negative(field, v, "a standard deviation");
     }
+    c.non_negative(
+        "disturbances.sensed_height_error",
+        d.sensed_height_error,
+        "an error bound",
+    );
 }
 
 /// The `sensing` section and `sensed_error`: finite values, a positive horizon, a horizon when

@@ -5,6 +5,7 @@ mod common;
 mod coverage;
 mod residual;
 mod run;
+mod sweep;
 
 pub use coverage::{
     COVERAGE_COLUMNS, COVERAGE_ROWS, Coverage, MAX_SPEEDS, SliceCoverage, coverage_figures,
@@ -14,3 +15,4 @@ pub use run::{
     CrossSection, RunFigure, Trajectory, cross_sections_for_run, run_figure, run_figure_with_legs,
     slip_legs,
 };
+pub use sweep::{SweepFigure, SweepSeries, sweep_figure};

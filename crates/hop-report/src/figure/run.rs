@@ -219,6 +219,14 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
         if sensed_differs {
             let lines = common::differing_outline(fig.actual, fig.sensed);
             common::draw_dashed(&mut chart, &lines, &view, SENSED_LINE.stroke_width(2))?;
+            // The planner's virtual surface: the sensed ground raised by l0.
+            let sensed_virtual = common::ground_lines(fig.sensed, l0);
+            common::draw_dashed(
+                &mut chart,
+                &sensed_virtual,
+                &view,
+                SENSED_LINE.stroke_width(1),
+            )?;
         }
         let virtual_lines = common::ground_lines(fig.actual, l0);
         common::draw_lines(
@@ -242,6 +250,10 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
         }
         if sensed_differs {
             entries.push(("sensed ground".into(), Glyph::Dashed(SENSED_LINE, 2)));
+            entries.push((
+                "sensed virtual surface".into(),
+                Glyph::Dashed(SENSED_LINE, 1),
+            ));
         }
         entries.push((
             "virtual surface (ground + l0)".into(),
@@ -290,18 +302,20 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
             Glyph::Circle(start_colour),
         ));
         if view.contains(fig.goal.y, fig.goal.z) {
+            // A black rim under the marker, then the marker in its legend's colour on top (a
+            // stroked outline drawn over it hid the fill).
             chart
                 .draw_series(std::iter::once(TriangleMarker::new(
                     (fig.goal.y, fig.goal.z),
-                    9,
-                    goal_colour.filled(),
+                    11,
+                    BLACK.filled(),
                 )))
                 .map_err(Error::draw)?;
             chart
                 .draw_series(std::iter::once(TriangleMarker::new(
                     (fig.goal.y, fig.goal.z),
-                    9,
-                    BLACK.stroke_width(1),
+                    8,
+                    goal_colour.filled(),
                 )))
                 .map_err(Error::draw)?;
         }
