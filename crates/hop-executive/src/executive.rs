@@ -157,6 +157,31 @@ impl<'a> Executive<'a> {
         })
     }
 
+    /// How safely the apex `x` hands over from the instance of `from` to a later one: the largest
+    /// [`Policy::safety_depth`] over the instances whose domain holds `x` and whose priority is
+    /// lower than `from`'s (for a goal instance, priority 0, any goal instance); `None` when no
+    /// such domain holds `x`. `x` in one of them makes the next hop progress along the plan.
+    pub fn hand_over_depth(&self, from: usize, x: &Apex) -> Option<Real> {
+        let current = self.plan.instance(from)?.priority;
+        self.index
+            .candidates(x.y)
+            .iter()
+            .copied()
+            .filter(|&id| {
+                self.plan
+                    .instance(id)
+                    .is_some_and(|i| i.priority < current || (current <= 0.0 && i.priority <= 0.0))
+            })
+            .filter(|&id| self.holds(id, x))
+            .map(|id| self.policies[id].safety_depth(self.model, x))
+            .max_by(Real::total_cmp)
+    }
+
+    /// `true` when `id` has a goal instance (priority 0, preparing no other policy).
+    pub fn is_goal_instance(&self, id: usize) -> bool {
+        self.plan.instance(id).is_some_and(|i| i.prepares.is_none())
+    }
+
     /// Every decision taken through the [`Controller`] interface, in order (`None`: no policy).
     pub fn decisions(&self) -> &[Option<Decision>] {
         &self.decisions

@@ -16,4 +16,4 @@ mod executive;
 mod slip;
 
 pub use executive::{Decision, DomainIndex, Executive, OpenLoop};
-pub use slip::{SlipGait, SlipOpenLoop};
+pub use slip::{HandOver, SlipGait, SlipOpenLoop};
