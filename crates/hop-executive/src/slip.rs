@@ -88,7 +88,7 @@ pub struct SlipGait<C> {
 
 impl<C> SlipGait<C> {
     /// Smallest safety depth of the next domain the search accepts without preferring depth.
-    pub const HAND_OVER_MARGIN: Real = 0.1;
+    pub const HAND_OVER_MARGIN: Real = 0.2;
 
     /// Wraps `inner` for the SLIP `slip` on the hopper `params`.
     pub fn new(inner: C, params: Params, slip: SlipParams) -> Self {
