@@ -88,20 +88,20 @@ fn a_too_large_terrain_is_refused_naming_the_estimate_and_the_limit() {
     let p = invalid(&name, &text);
     assert_eq!(p.len(), 1, "{p:?}");
     assert_eq!(p[0].field, "terrain");
-    assert!(p[0].message.contains("about 959856 policies"), "{}", p[0]);
+    assert!(p[0].message.contains("about 1439784 policies"), "{}", p[0]);
     assert!(
         p[0].message
             .contains(&format!("limits.policies = {}", LimitsDef::POLICIES)),
         "{}",
         p[0]
     );
-    // The limit is the user's to set: 336 policies pass by default, not under a limit of 300.
+    // The limit is the user's to set: 504 policies pass by default (6 energy levels), not under a limit of 300.
     assert_eq!(
         load("test.ron", &ron_with(&[])).unwrap().work.policies,
-        336.0
+        504.0
     );
     let p = problems(&[("limits", "(policies: 300)")]);
-    assert!(p.contains("about 336 policies"), "{p}");
+    assert!(p.contains("about 504 policies"), "{p}");
     // Not beyond what policy generation makes at all.
     let p = problems(&[("limits", "(policies: 2000000)")]);
     assert!(p.contains("limits.policies = 2000000"), "{p}");
@@ -121,7 +121,7 @@ fn too_many_simulation_steps_are_refused_naming_the_estimate_and_the_limit() {
         "{}",
         p[0]
     );
-    assert!(p[0].message.contains("6.63602e10"), "{}", p[0]);
+    assert!(p[0].message.contains("7.0905e10"), "{}", p[0]);
     // Raised knowingly, it passes.
     let raised = text.replace(
         "max_hops: 10000,",
