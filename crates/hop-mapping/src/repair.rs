@@ -13,6 +13,11 @@
 //! regenerate p  <=>  p's section is new (span, height or flat ground changed)
 //!                    or some changed span meets p's reach with h_max > p's ground height
 //! ```
+//! where a leaving policy that has no goal under `shift_sign: Needed` (its travel-signed shift
+//! meets a wall ahead, and so did either sign) counts with the reach of its either-sign version,
+//! since whether generation widens it reads there (the shift range of a policy depends on the
+//! heights of the sections around it). Policies are made by the very code
+//! [`hop_regions::generate`] uses ([`GenerationParams::policy`]).
 //! Every other policy is kept (renumbered into the new table). An edge depends only on the model,
 //! its two policies and the options, and reads the terrain only in its policies' reach, so only
 //! the edges leaving or entering a regenerated policy are searched again; the edges entering a
@@ -23,11 +28,9 @@
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
-use hop_dynamics::{ControlBounds, Interval, Real};
+use hop_dynamics::{Interval, Real};
 use hop_graph::{Edge, GraphOptions, GraphStats, PreparesGraph, edges_between};
-use hop_regions::{
-    Envelope, Generated, GenerationParams, Kind, Model, Policy, PolicySpec, Section, sections,
-};
+use hop_regions::{Generated, GenerationParams, Kind, Model, Policy, Section, sections};
 use hop_terrain::Terrain;
 
 use crate::map::differences;
@@ -118,53 +121,6 @@ fn depth_may_change(old: &Section, new: &Section) -> bool {
         || (old.ground.hi != new.ground.hi && (hi_matters(&old.ground) || hi_matters(&new.ground)))
 }
 
-/// The envelope [`hop_regions::generate`] gives every policy of `params`.
-fn envelope(params: &GenerationParams) -> Envelope {
-    let fastest = params
-        .forward_speed
-        .hi
-        .abs()
-        .max(params.forward_speed.lo.abs())
-        .max(params.stop_speed);
-    let energy = params
-        .energy_levels
-        .iter()
-        .skip(1)
-        .fold(params.energy_levels[0], |a, b| a.hull(b));
-    Envelope {
-        speed: Interval::new(-fastest, fastest),
-        energy,
-    }
-}
-
-/// The specification `generate` gives the policy of `section`, `kind` and `level`.
-fn spec(
-    params: &GenerationParams,
-    envelope: Envelope,
-    id: usize,
-    section: Section,
-    kind: Kind,
-    level: usize,
-) -> PolicySpec {
-    let (speed_in, speed_out, dy) = params.ranges(kind);
-    PolicySpec {
-        id,
-        section,
-        kind,
-        level,
-        speed_in,
-        speed_out,
-        energy: params.energy_levels[level],
-        min_height: params.apex_height.lo,
-        controls: ControlBounds {
-            k: params.k,
-            theta: params.theta,
-            dy,
-        },
-        envelope,
-    }
-}
-
 /// Repairs `old` (built with `params` and `options`) for the map `new_ground`.
 pub fn repair(
     old: &Network,
@@ -185,7 +141,7 @@ pub fn repair(
     let changed = differences(old.model.ground(), new_ground);
     let (new_sections, skipped) = sections(&model, params);
     let per_section = Kind::ALL.len() * params.energy_levels.len();
-    let envelope = envelope(params);
+    let envelope = params.envelope();
 
     let old_by_key: HashMap<(u64, u64, u64), &Section> =
         old.generated.sections.iter().map(|s| (key(s), s)).collect();
@@ -206,7 +162,16 @@ pub fn repair(
                 let old_id = s.index * per_section + offset;
                 let p = old.generated.policies.get(old_id)?;
                 debug_assert!(p.kind() == kind && p.level() == level);
-                let r = reach(p, gravity);
+                let mut r = reach(p, gravity);
+                // A leaving policy left travel-signed for want of a goal is widened once the map
+                // gives the widened one a goal: what decides reads the widened policy's reach.
+                if params.may_widen(kind) && p.goal_box().is_none() {
+                    let widened = Policy::new(
+                        &old.model,
+                        params.policy_spec(envelope, old_id, *p.section(), kind, level, true),
+                    );
+                    r = r.hull(&reach(&widened, gravity));
+                }
                 let touched = changed.iter().any(|(span, high)| {
                     span.lo <= r.hi && span.hi >= r.lo && *high > section.height
                 });
@@ -222,10 +187,7 @@ pub fn repair(
                 }
                 None => {
                     regenerated.push(new_id);
-                    policies.push(Policy::new(
-                        &model,
-                        spec(params, envelope, new_id, *section, kind, level),
-                    ));
+                    policies.push(params.policy(&model, envelope, new_id, *section, kind, level));
                 }
             }
         }

@@ -124,6 +124,94 @@ impl GenerationParams {
             Kind::Bs => (Interval::new(-eps, 0.0), stop, self.stop_shift),
         }
     }
+    /// The envelope [`generate`] gives every policy: speeds within the fastest of
+    /// `forward_speed` and `stop_speed`, energies within the hull of the energy levels.
+    pub fn envelope(&self) -> Envelope {
+        let fastest = self
+            .forward_speed
+            .hi
+            .abs()
+            .max(self.forward_speed.lo.abs())
+            .max(self.stop_speed);
+        let mut levels = self.energy_levels.iter();
+        let first = levels.next().copied().unwrap_or(Interval::new(0.0, 0.0));
+        let energy = levels.fold(first, |a, b| a.hull(b));
+        Envelope {
+            speed: Interval::new(-fastest, fastest),
+            energy,
+        }
+    }
+
+    /// The specification of the policy of `section`, `kind` and energy `level` under `id`, with
+    /// the stance shift of [`GenerationParams::ranges_with`] (`either_sign`). `level` indexes
+    /// `energy_levels` (out of range: the envelope's energy).
+    pub fn policy_spec(
+        &self,
+        envelope: Envelope,
+        id: usize,
+        section: Section,
+        kind: Kind,
+        level: usize,
+        either_sign: bool,
+    ) -> PolicySpec {
+        let (speed_in, speed_out, dy) = self.ranges_with(kind, either_sign);
+        PolicySpec {
+            id,
+            section,
+            kind,
+            level,
+            speed_in,
+            speed_out,
+            energy: self
+                .energy_levels
+                .get(level)
+                .copied()
+                .unwrap_or(envelope.energy),
+            min_height: self.apex_height.lo,
+            controls: ControlBounds {
+                k: self.k,
+                theta: self.theta,
+                dy,
+            },
+            envelope,
+        }
+    }
+
+    /// Whether the policy of `kind` is widened to either stance-shift sign when its
+    /// travel-signed one has no goal (`shift_sign: Needed`, a leaving kind).
+    pub fn may_widen(&self, kind: Kind) -> bool {
+        self.shift_sign == ShiftSign::Needed && !kind.is_stop()
+    }
+
+    /// The policy [`generate`] makes for `section`, `kind` and energy `level` under `id`: the
+    /// travel-signed stance shift (either sign with `shift_sign: Either`), widened to either sign
+    /// where the travel-signed one leaves no goal (a wall ahead) and the widened one has one
+    /// (`shift_sign: Needed`). `level` must index `energy_levels`.
+    pub fn policy(
+        &self,
+        model: &Model,
+        envelope: Envelope,
+        id: usize,
+        section: Section,
+        kind: Kind,
+        level: usize,
+    ) -> Policy {
+        let either = self.shift_sign == ShiftSign::Either;
+        let policy = Policy::new(
+            model,
+            self.policy_spec(envelope, id, section, kind, level, either),
+        );
+        if self.may_widen(kind) && policy.goal_box().is_none() {
+            let widened = Policy::new(
+                model,
+                self.policy_spec(envelope, id, section, kind, level, true),
+            );
+            if widened.goal_box().is_some() {
+                return widened;
+            }
+        }
+        policy
+    }
 }
 
 /// Cuts the model's ground into sections: `ceil(L / l_g)` equal ones per ground piece of length
@@ -207,57 +295,13 @@ pub fn generate(model: &Model, params: &GenerationParams) -> Result<Generated> {
         });
     }
     let (sections, skipped) = sections(model, params);
-    let fastest = params
-        .forward_speed
-        .hi
-        .abs()
-        .max(params.forward_speed.lo.abs())
-        .max(params.stop_speed);
-    let energy = params
-        .energy_levels
-        .iter()
-        .skip(1)
-        .fold(params.energy_levels[0], |a, b| a.hull(b));
-    let envelope = Envelope {
-        speed: Interval::new(-fastest, fastest),
-        energy,
-    };
+    let envelope = params.envelope();
     let mut policies =
         Vec::with_capacity(sections.len() * Kind::ALL.len() * params.energy_levels.len());
     for section in &sections {
         for kind in Kind::ALL {
-            for (level, energy) in params.energy_levels.iter().enumerate() {
-                let spec = |either_sign: bool| {
-                    let (speed_in, speed_out, dy) = params.ranges_with(kind, either_sign);
-                    PolicySpec {
-                        id: policies.len(),
-                        section: *section,
-                        kind,
-                        level,
-                        speed_in,
-                        speed_out,
-                        energy: *energy,
-                        min_height: params.apex_height.lo,
-                        controls: ControlBounds {
-                            k: params.k,
-                            theta: params.theta,
-                            dy,
-                        },
-                        envelope,
-                    }
-                };
-                let either = params.shift_sign == ShiftSign::Either;
-                let mut policy = Policy::new(model, spec(either));
-                // Where the travel-signed shift leaves no goal (a wall ahead), allow either sign.
-                if params.shift_sign == ShiftSign::Needed
-                    && !kind.is_stop()
-                    && policy.goal_box().is_none()
-                {
-                    let widened = Policy::new(model, spec(true));
-                    if widened.goal_box().is_some() {
-                        policy = widened;
-                    }
-                }
+            for level in 0..params.energy_levels.len() {
+                let policy = params.policy(model, envelope, policies.len(), *section, kind, level);
                 policies.push(policy);
             }
         }
