@@ -36,5 +36,7 @@ pub use coverage::{CoverageGrid, GlobalDomain, SpeedCoverage, safe_landing_cover
 pub use error::{Error, Result};
 pub use generate::{Generated, MAX_POLICIES, Skipped, generate, sections};
 pub use params::{GenerationParams, Kind, ShiftSign};
-pub use policy::{BOUND_SLACK, Envelope, Model, Policy, PolicySpec, Section, model_step};
+pub use policy::{
+    BOUND_SLACK, EDGE_MARGIN, Envelope, Model, Policy, PolicySpec, Section, model_step,
+};
 pub use touchdown_set::TouchdownSet;

@@ -4,8 +4,10 @@
 //! virtual surface is at `z_v`:
 //! ```text
 //! D = { (y, z, yd) : yd in R_V,  z - z_v >= h_min,  H = (z - z_v) + yd^2/(2g) in R_E,
-//!                    y_td = y + yd sqrt(2 (z - z_v) / g) in [a, b],  descent in free space }
+//!                    y_td = y + yd sqrt(2 (z - z_v) / g) in [a', b'],  descent in free space }
 //! ```
+//! `[a', b']` is the section `[a, b]` shrunk by [`EDGE_MARGIN`] at an end where its flat ground
+//! ends ([`Section::touchdown_range`]), so that a state of `D` really lands on its foothold.
 //! Feasible goal set: the apexes `X* = (y*, z*, yd*)` that the deadbeat control reaches from every
 //! state of `D` with a control in `U`, with `yd*` in the kind's outgoing range and the ascent (and
 //! the stance shift) in free space. With `s = sqrt(2 g (z* - z_v))`, `v' = (yd*, s)` and
@@ -32,7 +34,15 @@ use crate::touchdown_set::TouchdownSet;
 
 /// Slack of the envelope bounds in [`Policy::domain_contains`] and [`Policy::goal_contains`]
 /// (m, m/s): far below anything the simulator resolves (it locates events to 1e-9 m).
-pub const BOUND_SLACK: Real = 1e-9;
+pub const BOUND_SLACK: Real = 1e-12;
+
+/// How far inside an end of its flat ground (a wall's foot, a hole's edge, the map's end) the
+/// touchdown point of a state of `D` must lie, m. The simulator locates a touchdown by bisection to
+/// `f64` resolution, so its touchdown point differs from the model's by round-off only (below
+/// 1e-12 m on the paper's maps); at the flat ground's end that round-off decides between landing
+/// and hitting the wall's face or missing the edge. 1e-9 m is a thousand times that round-off and
+/// far below any physical resolution (see `docs/method.md`).
+pub const EDGE_MARGIN: Real = 1e-9;
 
 /// The planner's model of the world: hopper parameters and the *virtual* sensed terrain.
 #[derive(Debug, Clone, PartialEq)]
@@ -101,6 +111,25 @@ impl Section {
     pub fn span(&self) -> Interval {
         Interval::new(self.start, self.end)
     }
+
+    /// The touchdown points of the domain `[a', b']`: the span, shrunk by [`EDGE_MARGIN`] at an
+    /// end where the flat ground ends (`a' = a + m` when `a = G.lo`, `b' = b - m` when `b = G.hi`,
+    /// `G` = [`Section::ground`]); closed at an end inside the flat ground, where a miss lands on
+    /// the neighbouring section at the same height. Empty (`lo > hi`) for a section narrower than
+    /// the margins.
+    pub fn touchdown_range(&self) -> Interval {
+        let lo = if self.start <= self.ground.lo {
+            self.start + EDGE_MARGIN
+        } else {
+            self.start
+        };
+        let hi = if self.end >= self.ground.hi {
+            self.end - EDGE_MARGIN
+        } else {
+            self.end
+        };
+        Interval::new(lo, hi)
+    }
 }
 
 /// One control policy `Phi`: a section, a kind, an energy level and the sets they define.
@@ -120,7 +149,8 @@ pub struct Policy {
     /// Virtual surface height `z_v = z_g + l0`.
     surface_height: Real,
     touchdowns: TouchdownSet,
-    /// Allowed liftoff positions `[b + dy_lo, a + dy_hi]` (may be empty: `lo > hi`).
+    /// Allowed liftoff positions `[b' + dy_lo, a' + dy_hi]` over the touchdown range `[a', b']`
+    /// (may be empty: `lo > hi`); see [`liftoff_range_of`].
     liftoff: Interval,
     goal_exact: bool,
     domain_box: Option<Aabb>,
@@ -173,10 +203,7 @@ impl Policy {
             r(spec.energy.lo),
             r(spec.energy.hi),
         );
-        let liftoff = Interval::new(
-            spec.section.end + spec.controls.dy.lo,
-            spec.section.start + spec.controls.dy.hi,
-        );
+        let liftoff = liftoff_range_of(&spec.section, &spec.controls);
         let name = format!(
             "s{}.{}.e{}",
             spec.section.index,
@@ -212,7 +239,10 @@ impl Policy {
 
     /// The same policy under a new id and section numbering, after the map around it changed
     /// without touching what its sets read: `section` must have the same span and height (its
-    /// flat ground may differ: only [`Policy::safety_depth`] reads it).
+    /// flat ground may differ: only the touchdown range of `D` ([`Section::touchdown_range`], read
+    /// afresh by [`Policy::domain_contains`], [`Policy::domain_depth`]), the liftoff range
+    /// (recomputed here) and [`Policy::safety_depth`] read it; the domain and goal boxes are
+    /// computed over the span, which holds every touchdown range).
     pub fn renumbered(&self, id: usize, section: Section) -> Policy {
         debug_assert!(
             section.start == self.section.start
@@ -223,6 +253,7 @@ impl Policy {
             id,
             name: format!("s{}.{}.e{}", section.index, self.kind.name(), self.level),
             section,
+            liftoff: liftoff_range_of(&section, &self.controls),
             ..self.clone()
         }
     }
@@ -282,7 +313,8 @@ impl Policy {
     pub fn surface_height(&self) -> Real {
         self.surface_height
     }
-    /// Allowed liftoff positions `[b + dy_lo, a + dy_hi]`; `None` when empty.
+    /// Allowed liftoff positions `[b' + dy_lo, a' + dy_hi]` over the touchdown range `[a', b']`;
+    /// `None` when empty.
     #[inline]
     pub fn liftoff_range(&self) -> Option<Interval> {
         (self.liftoff.lo <= self.liftoff.hi).then_some(self.liftoff)
@@ -310,7 +342,8 @@ impl Policy {
 
     /// Exact test of `x in D`. The envelope bounds (speed, minimum height, energy) are compared
     /// with a slack of [`BOUND_SLACK`], so that a state given exactly on a bound is held despite
-    /// round-off (`0.6 - 0.4 < 0.2`); the touchdown and free-space conditions are exact.
+    /// round-off (`0.6 - 0.4 < 0.2`); the touchdown and free-space conditions are exact, the
+    /// touchdown on [`Section::touchdown_range`] (kept [`EDGE_MARGIN`] off a flat ground's end).
     pub fn domain_contains(&self, model: &Model, x: &Apex) -> bool {
         if !x.is_finite() || !self.speed_in.contains_with(x.yd, BOUND_SLACK) {
             return false;
@@ -325,7 +358,7 @@ impl Policy {
             return false;
         }
         let touchdown_y = x.y + x.yd * (2.0 * h / g).sqrt();
-        if !self.section.span().contains(touchdown_y) {
+        if !self.section.touchdown_range().contains(touchdown_y) {
             return false;
         }
         model
@@ -429,9 +462,12 @@ impl Policy {
     /// pushes the body into the wall). The shortest shift is the easiest: the liftoff point of the
     /// allowed range nearest the section.
     fn some_stance_shift_is_free(&self, model: &Model) -> bool {
-        let Some(range) = self.liftoff_range() else {
+        // Over the span's liftoff range, which holds the touchdown range's whatever the flat
+        // ground (the goal box then stays valid under `renumbered`).
+        let range = self.span_liftoff();
+        if range.lo > range.hi {
             return false;
-        };
+        }
         let span = self.section.span();
         let nearest = match span.intersect(&range) {
             Some(both) => both.mid(),
@@ -445,17 +481,15 @@ impl Policy {
     ///
     /// Touchdowns of `D` fill the section `[a, b]` except an end where a higher piece stands
     /// (landing at a wall's foot is not free), so the shifts sweep `(a, b)` plus the stretch out to
-    /// `liftoff_y`, closed at `liftoff_y`.
+    /// `liftoff_y`, closed and [`EDGE_MARGIN`] beyond `liftoff_y`: a liftoff point closer than
+    /// that to a wall's foot is refused, since the simulator's shift, a rounding error longer,
+    /// would enter the wall.
     fn stance_shift_is_free(&self, surface: &Terrain, liftoff_y: Real) -> bool {
         let (a, b) = (self.section.start, self.section.end);
-        let max = if liftoff_y >= b {
-            surface.max_height_between(a, liftoff_y, false, true)
-        } else if liftoff_y <= a {
-            surface.max_height_between(liftoff_y, b, true, false)
-        } else {
-            surface.max_height_between(a, b, false, false)
-        };
-        max <= self.surface_height
+        let (lo, hi) = (liftoff_y - EDGE_MARGIN, liftoff_y + EDGE_MARGIN);
+        let (left, left_closed) = if lo < a { (lo, true) } else { (a, false) };
+        let (right, right_closed) = if hi > b { (hi, true) } else { (b, false) };
+        surface.max_height_between(left, right, left_closed, right_closed) <= self.surface_height
     }
 
     /// The liftoff velocity `v' = (yd*, s)` is reached from every touchdown velocity of `S` with
@@ -492,6 +526,14 @@ impl Policy {
         true
     }
 
+    /// `[b + dy_lo, a + dy_hi]` over the whole span: holds [`Policy::liftoff_range`].
+    fn span_liftoff(&self) -> Interval {
+        Interval::new(
+            self.section.end + self.controls.dy.lo,
+            self.section.start + self.controls.dy.hi,
+        )
+    }
+
     /// The deadbeat control from `x` to `goal` over this policy's surface.
     #[inline]
     pub fn control(&self, model: &Model, x: &Apex, goal: &Apex) -> Option<Control> {
@@ -501,7 +543,7 @@ impl Policy {
     /// How deep `x` lies inside `D`, in `(0, 0.5]` inside (`<= 0` outside): the smallest slack of
     /// the domain's interval constraints, each normalised by the width of its interval
     /// (speed in `R_V`, equivalent height in `R_E`, flight height over `[h_min, max R_E]`,
-    /// touchdown point on the section).
+    /// touchdown point on [`Section::touchdown_range`]).
     pub fn domain_depth(&self, model: &Model, x: &Apex) -> Real {
         let g = model.gravity();
         let h = x.z - self.surface_height;
@@ -515,7 +557,7 @@ impl Policy {
             .energy
             .normalised_depth(equivalent_height)
             .min(heights.normalised_depth(h).min(0.5))
-            .min(self.section.span().normalised_depth(touchdown_y));
+            .min(self.section.touchdown_range().normalised_depth(touchdown_y));
         // A zero-width speed range (never generated) would make every depth 0.
         if self.speed_in.width() > 0.0 {
             depth = depth.min(self.speed_in.normalised_depth(x.yd));
@@ -570,7 +612,8 @@ impl Policy {
     fn compute_domain_box(&self, g: Real) -> Option<Aabb> {
         let vy = self.touchdowns.speed_range()?;
         let w = self.touchdowns.downward_speed_range()?;
-        // y = y_td - vy w / g; vy w over S lies in the product of the two ranges.
+        // y = y_td - vy w / g with y_td in the touchdown range, inside the span (the box is
+        // taken over the span so that it does not depend on the flat ground: see `renumbered`); vy w over S lies in the product of the two ranges.
         let products = [vy.lo * w.lo, vy.lo * w.hi, vy.hi * w.lo, vy.hi * w.hi];
         let (p_lo, p_hi) = min_max(&products);
         // Grown by a few BOUND_SLACK so that the states `domain_contains` admits on a bound
@@ -593,7 +636,8 @@ impl Policy {
     /// `|v'| >= min(1, k_lo) max |v|` (the tangential part is kept, the normal part scaled by k).
     fn compute_goal_box(&self, g: Real) -> Option<Aabb> {
         let norms = self.touchdowns.norm_range()?;
-        let liftoff = self.liftoff_range()?;
+        // The span's liftoff range holds the touchdown range's whatever the flat ground.
+        let liftoff = Some(self.span_liftoff()).filter(|r| r.lo <= r.hi)?;
         let k = self.controls.k;
         let out = self.speed_out;
         let out_max2 = out.lo.abs().max(out.hi.abs()).powi(2);
@@ -655,6 +699,13 @@ impl Policy {
         }
         false
     }
+}
+
+/// The liftoff points reached with a stance shift `dy` in `U` from every touchdown point of `D`:
+/// `[b' + dy_lo, a' + dy_hi]` over `[a', b']` = [`Section::touchdown_range`].
+fn liftoff_range_of(section: &Section, controls: &ControlBounds) -> Interval {
+    let touchdown = section.touchdown_range();
+    Interval::new(touchdown.hi + controls.dy.lo, touchdown.lo + controls.dy.hi)
 }
 
 /// Centre factor and radius factor of the disc for the gain bound `k_b`:

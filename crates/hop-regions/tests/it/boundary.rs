@@ -1,7 +1,8 @@
 //! Soundness where the exact tests are most likely wrong: on the boundaries of `D` and `G_f`.
 //!
 //! Uniform sampling in a box never reaches a face, edge or corner. Here the states are built on
-//! them. `D` is the touchdown point `y_td in [a, b]` times the touchdown-velocity set `S` (a strip
+//! them. `D` is the touchdown point `y_td in [a, b]` (the touchdown range: the section, shrunk by
+//! `EDGE_MARGIN` where its flat ground ends) times the touchdown-velocity set `S` (a strip
 //! cut by a half plane and an annulus, see `touchdown_set.rs`), mapped to the apex
 //! `(y_td - vy w / g, z_v + w^2 / (2 g), vy)`; its corners are `{a, b}` times the vertices of `S`
 //! (closed form: where the strip's sides meet the circles, where the inner circle meets the line
@@ -15,19 +16,18 @@
 //! goal. Every policy of the fig7 map is covered: its domain's boundary states always, its goals
 //! whenever `G_f` is not empty (and an empty `G_f` must come from stance shifts into a wall).
 //!
-//! Found: states of `D` whose touchdown point lies exactly on a section end that is a step, a
-//! hole's edge or the map's end (about 9,000 of the 350,000 boundary states) are admitted by the
-//! closed test `y_td in [a, b]` but crash in the simulator, which a rounding error away hits the
-//! step's face or misses the edge. They are counted and printed; every other state, including
-//! those 1e-9 m inside the same ends, must land. Opening `D` at such ends (or a margin, as
-//! `safety_depth` already prefers) belongs to `hop-regions`' policy definition.
+//! Found (and fixed in the policy definition): with the closed test `y_td` in the section, 9,119
+//! boundary states whose touchdown lay within 1e-12 m of a section end at a step, a hole's edge
+//! or the map's end crashed in the simulator, which a rounding error away hit the step's face or
+//! missed the edge. `D` now keeps its touchdowns `EDGE_MARGIN` (1e-9 m) inside such ends; the
+//! states are built on and next to that boundary, and no violation at all is tolerated.
 
 use std::time::Instant;
 
 use hop_dynamics::{Apex, Control, Interval, Vector2};
-use hop_regions::{Generated, GenerationParams, Model, Policy, generate};
+use hop_regions::{EDGE_MARGIN, Generated, GenerationParams, Kind, Model, Policy, generate};
 use hop_sim::{Command, Disturbances, FnController, Outcome, SimConfig, Tolerance, simulate};
-use hop_terrain::Terrain;
+use hop_terrain::{Surface, Terrain};
 
 /// Distance of the near-boundary points from the boundary.
 const NEAR: f64 = 1e-9;
@@ -35,11 +35,10 @@ const NEAR: f64 = 1e-9;
 const TOL: f64 = 1e-9;
 /// RK4 is exact for the parabolic flight: a large step only costs round-off.
 const TIME_STEP: f64 = 2e-2;
-/// A touchdown this close to a step, a hole's edge or the map's end is on the edge, up to
-/// round-off: the closed set `D` admits it (touching a corner is allowed), while the simulator,
-/// a rounding error away, hits the corner's face or misses the edge. Such landings are counted
-/// and reported, not hidden; 1e-9 m away from the edge every landing must succeed.
-const EDGE_RESOLUTION: f64 = 1e-12;
+/// Closest approach to a step, hole edge or map end that the accepted states' touchdowns may
+/// have (checked: `D` keeps `EDGE_MARGIN` off them; the slack is the touchdown formula's
+/// round-off).
+const EDGE_CLEARANCE: f64 = 0.5 * EDGE_MARGIN;
 
 /// Where the height of the sensed terrain jumps (steps, hole edges) and the map's two ends.
 fn edges(model: &Model) -> Vec<f64> {
@@ -137,7 +136,7 @@ fn with_neighbours(x: [f64; 3]) -> impl Iterator<Item = [f64; 3]> {
 /// Candidate states on and near every corner, edge and face of `D` (before the exact test).
 fn domain_candidates(p: &Policy, g: f64) -> Vec<Apex> {
     let z_v = p.surface_height();
-    let span = p.section().span();
+    let span = p.section().touchdown_range();
     let mut out = Vec::new();
     for (v, place) in touchdown_points(p, g) {
         // Ends of the section make corners (of the corners of S), edges and faces; inner
@@ -320,8 +319,10 @@ struct Tally {
     goals: usize,
     simulated: usize,
     violations: usize,
-    /// Failed landings with the touchdown within [`EDGE_RESOLUTION`] of an edge.
+    /// Accepted states with the touchdown within [`EDGE_CLEARANCE`] of an edge (must be none).
     at_edge: usize,
+    /// Accepted states with the touchdown within `2 NEAR` of an edge (the new boundary is hit).
+    near_edge: usize,
     corner_states: usize,
     examples: Vec<String>,
     /// `G_f` empty (no boundary goal accepted): only the landing is checked.
@@ -342,6 +343,20 @@ fn check_policy(terrain: &Terrain, model: &Model, p: &Policy) -> Tally {
         .filter(|x| p.goal_contains(model, x))
         .collect();
     tally.states = states.len();
+    for x in &states {
+        let distance = edge_distance(model, p, x);
+        if distance < EDGE_CLEARANCE {
+            tally.at_edge += 1;
+            if tally.examples.len() < 3 {
+                tally.examples.push(format!(
+                    "{}: state {x:?} touches down {distance:e} m from an edge",
+                    p.name()
+                ));
+            }
+        } else if distance <= 2.0 * NEAR {
+            tally.near_edge += 1;
+        }
+    }
     tally.goals = goals.len();
     tally.no_goal = goals.is_empty();
     tally.no_state = states.is_empty();
@@ -354,12 +369,6 @@ fn check_policy(terrain: &Terrain, model: &Model, p: &Policy) -> Tally {
     let record = |tally: &mut Tally, x: Apex, goal: Option<Apex>| {
         tally.simulated += 1;
         if let Err(why) = one_hop(terrain, model, p, x, goal) {
-            let landing = why.starts_with("no touchdown") || why.starts_with("touchdown at");
-            let distance = edge_distance(model, p, &x);
-            if landing && distance <= EDGE_RESOLUTION {
-                tally.at_edge += 1;
-                return;
-            }
             tally.violations += 1;
             if tally.examples.len() < 3 {
                 tally
@@ -390,7 +399,19 @@ fn boundaries_of_every_fig7_policy_are_sound() {
     let model = Model::new(hop_dynamics::Params::default(), &terrain);
     let generated: Generated = generate(&model, &GenerationParams::default()).unwrap();
     let policies = &generated.policies;
-    assert_eq!(policies.len(), 960);
+    // Every policy of the map: a policy per section, kind and energy level, the sections
+    // `ceil(L / l_g)` per ground piece (holes get none; none skipped on fig7).
+    let params = GenerationParams::default();
+    let sections: usize = model
+        .ground()
+        .pieces()
+        .iter()
+        .filter(|piece| piece.surface == Surface::Ground)
+        .map(|piece| params.section_count(piece.end - piece.start))
+        .sum();
+    let expected = sections * Kind::ALL.len() * params.energy_levels.len();
+    assert!(generated.skipped.is_empty(), "{:?}", generated.skipped);
+    assert_eq!(policies.len(), expected, "policies of fig7");
     let next = std::sync::atomic::AtomicUsize::new(0);
     let tallies: Vec<(usize, Tally)> = std::thread::scope(|s| {
         let workers: Vec<_> = (0..2)
@@ -411,12 +432,13 @@ fn boundaries_of_every_fig7_policy_are_sound() {
             .collect()
     });
     let sum = |f: fn(&Tally) -> usize| tallies.iter().map(|(_, t)| f(t)).sum::<usize>();
-    let (states, goals, simulated, violations, at_edge) = (
+    let (states, goals, simulated, violations, at_edge, near_edge) = (
         sum(|t| t.states),
         sum(|t| t.goals),
         sum(|t| t.simulated),
         sum(|t| t.violations),
         sum(|t| t.at_edge),
+        sum(|t| t.near_edge),
     );
     let without_goal: Vec<usize> = tallies
         .iter()
@@ -432,16 +454,22 @@ fn boundaries_of_every_fig7_policy_are_sound() {
     println!(
         "boundary soundness on fig7: {} policies, {states} boundary states of D and {goals} \
          boundary goals of G_f accepted by the exact tests, {simulated} one-hop simulations, \
-         {violations} violations; {at_edge} failed landings with the touchdown within \
-         {EDGE_RESOLUTION:e} m of a step, hole edge or map end (on the corner up to round-off: D \
-         is closed there); {} policies with an empty G_f (landing checked only), \
+         {violations} violations; {near_edge} accepted states touch down within {:e} m of a \
+         step, hole edge or map end (on and next to the margin {EDGE_MARGIN:e} m), {at_edge} \
+         closer than {EDGE_CLEARANCE:e} m; {} policies with an empty G_f (landing checked only), \
          {without_state} with an empty D; {:.1} s",
         tallies.len(),
+        2.0 * NEAR,
         without_goal.len(),
         started.elapsed().as_secs_f64()
     );
     assert_eq!(tallies.len(), policies.len(), "every policy covered");
     assert_eq!(violations, 0, "violations, first ones: {examples:#?}");
+    assert_eq!(
+        at_edge, 0,
+        "touchdowns on an edge, first ones: {examples:#?}"
+    );
+    assert!(near_edge > 0, "the margin's boundary is sampled");
     assert_eq!(without_state, 0, "every domain has boundary states");
     for (i, t) in &tallies {
         assert!(

@@ -28,18 +28,20 @@ fn extreme_states(model: &Model, p: &Policy, columns: usize) -> Vec<Apex> {
             vys.push(c);
         }
     }
-    let span = p.section().span();
+    // The touchdown points of D: the section, kept `EDGE_MARGIN` off the ends of its flat ground.
+    let span = p.section().touchdown_range();
     let mut out = Vec::new();
     for vy in vys {
+        // Inset by 1e-10 so that round-off does not push boundary states out of D (the speed
+        // first, then the `w` range at that speed, so that the corners stay on the circles).
+        let vy = speeds.lo
+            + (speeds.hi - speeds.lo)
+                * ((vy - speeds.lo) / speeds.width()).clamp(1e-10, 1.0 - 1e-10);
         let lo = w_min.max((r_lo * r_lo - vy * vy).max(0.0).sqrt());
         let hi = (r_hi * r_hi - vy * vy).max(0.0).sqrt();
         if lo > hi {
             continue;
         }
-        // Inset by 1e-10 so that round-off does not push boundary states out of D.
-        let vy = speeds.lo
-            + (speeds.hi - speeds.lo)
-                * ((vy - speeds.lo) / speeds.width()).clamp(1e-10, 1.0 - 1e-10);
         let (lo, hi) = (lo + 1e-10 * (hi - lo), hi - 1e-10 * (hi - lo));
         for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
             let w = lo + (hi - lo) * t;
