@@ -17,7 +17,7 @@
 //! k >= k_lo  for all v in S  <=>  max_{v in S} |v - c_lo v'| <= r_lo |v'|
 //!            c = (k_b - 1) / (2 k_b),  r = sqrt(c^2 + 1 / k_b)
 //! theta in [th_lo, th_hi]    <=>  th_lo <= atan2(vy - yd*, s + w) <= th_hi  for all (vy, w) in S
-//! dy in [dy_lo, dy_hi]       <=>  y_lo in [b + dy_lo, a + dy_hi]
+//! dy in [dy_lo, dy_hi]       <=>  y_lo in [b' + dy_lo, a' + dy_hi]
 //! ```
 //! These are exact when the descent check of `D` removes no touchdown velocity from `S`
 //! ([`Policy::goal_is_exact`]); otherwise `S` is a superset of the true one and `G_f` is a subset
