@@ -175,7 +175,11 @@ pub fn repair(
                 let touched = changed.iter().any(|(span, high)| {
                     span.lo <= r.hi && span.hi >= r.lo && *high > section.height
                 });
-                (!touched).then_some((old_id, p))
+                // A flat-ground end that moved onto or off the section's end moves the touchdown
+                // range (`Section::touchdown_range`, the edge margin), so the domain and the
+                // liftoff range change: regenerate it, edges in and out.
+                let same_range = p.section().touchdown_range() == section.touchdown_range();
+                (!touched && same_range).then_some((old_id, p))
             });
             match kept {
                 Some((old_id, p)) => {
