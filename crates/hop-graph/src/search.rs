@@ -390,7 +390,7 @@ fn candidate(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Op
 /// The score of one candidate point: the candidate at `(yd*, z*)` if it lies in both sets, with
 /// its depth in `D(to)`. Every search path scores candidates here and nowhere else.
 ///
-/// If the score changes, [`depth_bound`] must stay an upper bound of it (the fast search prunes
+/// If the score changes, `depth_bound` must stay an upper bound of it (the fast search prunes
 /// with that bound; the test against the reference catches a bound that is not one).
 pub fn try_node(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Option<Witness> {
     try_node_with(model, from, to, yd, z, &mut |x| {
