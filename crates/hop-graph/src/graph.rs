@@ -154,8 +154,32 @@ pub(crate) enum Method {
     Reference,
 }
 
-/// The domain boxes of `targets` sorted by their lower `y` end: `(y_lo, y_hi, id)`.
-pub(crate) fn targets_by_y(policies: &[Policy], targets: &[usize]) -> Vec<(Real, Real, usize)> {
+/// The domain boxes of targets sorted by their lower `y` end, `(y_lo, y_hi, id)`, and the widest
+/// box's extent in `y` (so that a source finds the boxes that can overlap its goal box by two
+/// binary searches, not by a scan of all targets).
+pub(crate) struct TargetsByY {
+    boxes: Vec<(Real, Real, usize)>,
+    max_width: Real,
+}
+
+impl TargetsByY {
+    pub(crate) fn len(&self) -> usize {
+        self.boxes.len()
+    }
+
+    /// The boxes whose `y` range can meet `[lo, hi]`: every box starting in
+    /// `[lo - max_width, hi]` (a box starting earlier ends before `lo`).
+    fn near(&self, lo: Real, hi: Real) -> &[(Real, Real, usize)] {
+        let start = self
+            .boxes
+            .partition_point(|&(b, _, _)| b < lo - self.max_width);
+        let end = self.boxes.partition_point(|&(b, _, _)| b <= hi);
+        &self.boxes[start..end.max(start)]
+    }
+}
+
+/// The domain boxes of `targets`, sorted by their lower `y` end.
+pub(crate) fn targets_by_y(policies: &[Policy], targets: &[usize]) -> TargetsByY {
     let mut by_y: Vec<(Real, Real, usize)> = targets
         .iter()
         .filter_map(|&id| {
@@ -165,14 +189,18 @@ pub(crate) fn targets_by_y(policies: &[Policy], targets: &[usize]) -> Vec<(Real,
         .collect();
     by_y.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
     by_y.dedup_by_key(|t| t.2);
-    by_y
+    let max_width = by_y.iter().map(|&(lo, hi, _)| hi - lo).fold(0.0, Real::max);
+    TargetsByY {
+        boxes: by_y,
+        max_width,
+    }
 }
 
 /// The edges leaving `from` towards the candidate targets `by_y`, sorted by target, and the counts.
 pub(crate) fn edges_from(
     model: &Model,
     policies: &[Policy],
-    by_y: &[(Real, Real, usize)],
+    by_y: &TargetsByY,
     from: &Policy,
     options: &GraphOptions,
     method: Method,
@@ -191,9 +219,9 @@ pub(crate) fn edges_from(
         return (out, stats);
     };
     let mut shared: Vec<(DomainKey, Option<Witness>)> = Vec::new();
-    // Domain boxes sorted by their lower y end: those starting after the goal box's end are out.
-    let end = by_y.partition_point(|&(lo, _, _)| lo <= goal_box.y.hi);
-    for &(_, hi, to) in &by_y[..end] {
+    // Domain boxes sorted by their lower y end: only those near the goal box can overlap it.
+    let near = by_y.near(goal_box.y.lo, goal_box.y.hi);
+    for &(_, hi, to) in near {
         if hi < goal_box.y.lo {
             continue;
         }

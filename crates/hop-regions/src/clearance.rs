@@ -71,15 +71,20 @@ pub fn arc_clearance(model: &Model, y: Real, z: Real, yd: Real, z_end: Real) -> 
     let at = |t: Real| (y + yd * t, z - 0.5 * g * t * t);
     let (end_y, end_z) = at(t_end);
     let (span_lo, span_hi) = if y <= end_y { (y, end_y) } else { (end_y, y) };
+    // Pieces are sorted and disjoint: start with those over the arc's span, then walk outwards
+    // while the horizontal gap is below the best distance so far (a piece farther than that
+    // cannot come closer). `O(pieces near the arc)`, and the same minimum as over all pieces.
+    let pieces = model.surface().pieces();
+    let first = pieces.partition_point(|p| p.end < span_lo);
     let mut best = Real::INFINITY;
-    for piece in model.surface().pieces() {
+    let visit = |piece: &hop_terrain::Piece, best: &mut Real| {
         let h = piece.height;
         let (s, e) = (piece.start, piece.end);
         // The horizontal gap to the arc's span bounds the distance from below.
-        if h <= z_end || s - span_hi >= best || span_lo - e >= best {
-            continue;
+        if h <= z_end || s - span_hi >= *best || span_lo - e >= *best {
+            return;
         }
-        best = best
+        *best = best
             .min(point_to_block(y, z, s, e, h))
             .min(point_to_block(end_y, end_z, s, e, h));
         for corner_y in [s, e] {
@@ -92,13 +97,24 @@ pub fn arc_clearance(model: &Model, y: Real, z: Real, yd: Real, z_end: Real) -> 
             for &t in &roots[..n] {
                 if (0.0..=t_end).contains(&t) {
                     let (ry, rz) = at(t);
-                    best = best.min(point_to_block(ry, rz, s, e, h));
+                    *best = best.min(point_to_block(ry, rz, s, e, h));
                 }
             }
         }
-        if best == 0.0 {
+    };
+    let mut right = first;
+    while let Some(piece) = pieces.get(right) {
+        if best == 0.0 || piece.start - span_hi >= best {
             break;
         }
+        visit(piece, &mut best);
+        right += 1;
+    }
+    for piece in pieces[..first.min(pieces.len())].iter().rev() {
+        if best == 0.0 || span_lo - piece.end >= best {
+            break;
+        }
+        visit(piece, &mut best);
     }
     best
 }
