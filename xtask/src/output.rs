@@ -7,7 +7,8 @@ use hop_pipeline::{Prepared, Runs};
 use hop_report::{
     InstanceInfo, RunFigure, TraceInput, Trajectory, cross_sections_for_run, trace_json,
 };
-use hop_sim::{Outcome, Run};
+use hop_scenario::Scenario;
+use hop_sim::Run;
 
 use crate::common::{ensure_parent, xml_text};
 
@@ -19,12 +20,9 @@ pub fn write_file(path: &Path, text: &str, what: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Where a run crashed, if it did.
-pub fn crash_point(run: &Run) -> Option<hop_dynamics::Vector2> {
-    match run.outcome {
-        Outcome::Crashed { point, .. } => Some(point),
-        _ => None,
-    }
+/// Where a run of the scenario's plant crashed on the real terrain, if it did.
+pub fn crash_point(run: &Run, s: &Scenario) -> Option<hop_dynamics::Vector2> {
+    run.outcome.crash_contact(&s.plant, s.params.leg_length())
 }
 
 /// Writes the run's figure and, if asked, its trace.
@@ -46,17 +44,17 @@ pub fn write_run_outputs(
             Trajectory {
                 label: "ideal",
                 path: &runs.ideal.path,
-                crash: crash_point(&runs.ideal),
+                crash: crash_point(&runs.ideal, s),
             },
             Trajectory {
                 label: "open_loop",
                 path: &runs.open_loop.path,
-                crash: crash_point(&runs.open_loop),
+                crash: crash_point(&runs.open_loop, s),
             },
             Trajectory {
                 label: "reactive",
                 path: &runs.reactive.path,
-                crash: crash_point(&runs.reactive),
+                crash: crash_point(&runs.reactive, s),
             },
         ],
         cross_sections: cross_sections_for_run(&runs.reactive, policies),
@@ -68,7 +66,7 @@ pub fn write_run_outputs(
         fig.trajectories.push(Trajectory {
             label: "mapping",
             path: &m.run.path,
-            crash: crash_point(&m.run),
+            crash: crash_point(&m.run, s),
         });
     }
     let legs = hop_report::slip_legs(&runs.reactive);

@@ -77,14 +77,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         trajectories.push(Trajectory {
             label: "open_loop",
             path: &r.open_loop.path,
-            crash: crash_point(&r.open_loop),
+            crash: crash_point(&r.open_loop, &prepared.scenario),
         });
     }
     for r in shown {
         trajectories.push(Trajectory {
             label: "reactive",
             path: &r.reactive.path,
-            crash: crash_point(&r.reactive),
+            crash: crash_point(&r.reactive, &prepared.scenario),
         });
     }
     let figure = RunFigure {

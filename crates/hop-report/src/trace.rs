@@ -97,7 +97,8 @@ pub struct TracePolicy {
 /// A crash of a run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TraceCrash {
-    /// Where, `[y, z]` (on the virtual terrain).
+    /// Where, `[y, z]`: the ball's body on the virtual terrain, a SLIP's foot (see
+    /// `hop_sim::Outcome::Crashed`).
     pub point: [Num; 2],
     /// Human-readable cause.
     pub cause: String,

@@ -7,7 +7,7 @@ use hop_terrain::ContactKind;
 
 use hop_slip::SlipControl;
 
-use crate::{Command, Error};
+use crate::{Command, Error, Plant};
 
 /// Why a run crashed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -87,7 +87,9 @@ pub enum Outcome {
     ReachedGoal,
     /// The body met the terrain other than by a touchdown on a ground top, at `point` `(y, z)`.
     Crashed {
-        /// Where, `(y, z)` (on the virtual terrain).
+        /// Where, `(y, z)`: for the ball the body's point on the virtual terrain; for the SLIP the
+        /// foot's point on the real terrain, or the body's where a stance fails (see
+        /// [`Outcome::crash_contact`] for the point on the real terrain for both).
         point: Vector2,
         /// Why.
         cause: CrashCause,
@@ -117,6 +119,22 @@ impl Outcome {
     #[inline]
     pub fn is_success(&self) -> bool {
         matches!(self, Outcome::ReachedGoal)
+    }
+
+    /// Where a crashed run met the real terrain (`None` for other outcomes).
+    ///
+    /// The ball's crash point is its body on the virtual terrain (the real one raised by
+    /// `leg_length`), so its foot met the real terrain `leg_length` below:
+    /// `(y, z - l0)`. A SLIP's crash point is already the foot's contact, or the body where the
+    /// stance itself fails (leg bottomed out, fell over, leg blocked).
+    pub fn crash_contact(&self, plant: &Plant, leg_length: Real) -> Option<Vector2> {
+        match (self, plant) {
+            (Outcome::Crashed { point, .. }, Plant::Ball) => {
+                Some(Vector2::new(point.x, point.y - leg_length))
+            }
+            (Outcome::Crashed { point, .. }, Plant::Slip(_)) => Some(*point),
+            _ => None,
+        }
     }
 }
 

@@ -28,7 +28,8 @@ pub struct Trajectory<'a> {
     pub label: &'a str,
     /// The `(y, z)` path of the body.
     pub path: &'a [Vector2],
-    /// Where it crashed, marked with an X.
+    /// Where it crashed on the real terrain (`hop_sim::Outcome::crash_contact`), marked with an
+    /// X; a leg is drawn to it from the path's last point when they differ.
     pub crash: Option<Vector2>,
 }
 
@@ -356,6 +357,25 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
             .filter_map(|t| t.crash.and_then(finite))
             .filter(|&(y, z)| view.contains(y, z))
             .collect();
+        // The leg at the crash: from where the body was (the path's end) to the contact.
+        let crash_legs: Vec<[(Real, Real); 2]> = fig
+            .trajectories
+            .iter()
+            .filter_map(|t| {
+                let contact = t.crash.and_then(finite)?;
+                let body = t.path.last().copied().and_then(finite)?;
+                (body != contact && view.contains(body.0, body.1)).then_some([body, contact])
+            })
+            .collect();
+        if !crash_legs.is_empty() {
+            chart
+                .draw_series(
+                    crash_legs
+                        .iter()
+                        .map(|leg| PathElement::new(leg.to_vec(), BLACK.stroke_width(2))),
+                )
+                .map_err(Error::draw)?;
+        }
         if !crashes.is_empty() {
             chart
                 .draw_series(
@@ -364,7 +384,7 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
                         .map(|&p| Cross::new(p, 9, BLACK.stroke_width(3))),
                 )
                 .map_err(Error::draw)?;
-            entries.push(("crash".into(), Glyph::Cross(BLACK)));
+            entries.push(("crash: foot on the ground, leg".into(), Glyph::Cross(BLACK)));
         }
         draw_legend(&legend_area, 56, &entries)?;
         root.present().map_err(Error::draw)?;

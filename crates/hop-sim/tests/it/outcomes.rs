@@ -264,3 +264,44 @@ fn outcome_names_and_messages() {
     }
     assert_eq!(Outcome::NoPolicy.to_string(), "no policy applies");
 }
+
+#[test]
+fn a_ball_falling_into_a_hole_meets_its_floor_with_the_foot() {
+    // Straight down over a hole whose floor is at -1: the ball's body stops on the virtual floor
+    // (-1 + l0); the foot, l0 below, touches the real floor, which is what a figure marks.
+    let params = params();
+    let l0 = params.leg_length();
+    let pit = terrain(&[
+        ground(-5.0, -0.5, 0.0),
+        hole(-0.5, 0.5, -1.0),
+        ground(0.5, 5.0, 0.0),
+    ]);
+    let mut controller = Deadbeat {
+        params,
+        goal: Apex::new(0.0, 1.5, 0.0),
+        z_v: params.virtual_height(0.0),
+    };
+    let run = simulate(
+        &params,
+        &pit,
+        Apex::new(0.1, 1.5, 0.0),
+        &mut controller,
+        &Disturbances::default(),
+        &config(5, 1e-3),
+    );
+    let Outcome::Crashed { point, cause } = run.outcome else {
+        panic!("{}", run.outcome);
+    };
+    assert_eq!(cause, CrashCause::Hole { piece: 1 });
+    assert_close(point.y, -1.0 + l0, 1e-9, "body on the virtual floor");
+    let contact = run
+        .outcome
+        .crash_contact(&hop_sim::Plant::Ball, l0)
+        .expect("a crash has a contact");
+    assert_close(contact.x, 0.1, 1e-12, "straight down");
+    assert_close(contact.y, -1.0, 1e-9, "the foot on the real floor");
+    assert_eq!(
+        Outcome::NoPolicy.crash_contact(&hop_sim::Plant::Ball, l0),
+        None
+    );
+}
