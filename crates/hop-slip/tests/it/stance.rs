@@ -1,28 +1,10 @@
-//! Checks of the SLIP dynamics that can fail: energy, mirror symmetry, a fixed point of the apex
-//! map, events on their guards, the stiff-leg limit against the ball, and the deadbeat.
+//! The stance: energy, the touchdown reset, mirror symmetry, events on their guards.
 
-use hop_dynamics::{Apex, Control, Params, Real, Vector2};
+use hop_dynamics::{Apex, Params, Real, Vector2};
 use hop_slip::stance::{self, Polar};
-use hop_slip::{DeadbeatOptions, SlipControl, SlipParams, StanceFailure, from_ball, hop, solve};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use hop_slip::{SlipControl, SlipParams, StanceFailure, hop};
 
-fn params() -> Params {
-    Params::default()
-}
-
-fn slip() -> SlipParams {
-    SlipParams::default()
-}
-
-fn free(_: Vector2, _: Vector2) -> bool {
-    true
-}
-
-/// Touchdown velocity after falling from `height` above the touchdown height at speed `yd`.
-fn velocity(yd: Real, height: Real) -> Vector2 {
-    Vector2::new(yd, -(2.0 * 9.81 * height).sqrt())
-}
+use crate::common::{free, params, slip, velocity};
 
 #[test]
 fn energy_is_conserved_without_damping_and_with_equal_stiffness() {
@@ -119,39 +101,6 @@ fn a_symmetric_touchdown_gives_a_mirror_symmetric_stance() {
 }
 
 #[test]
-fn the_apex_map_has_a_fixed_point_for_a_neutral_gait() {
-    let p = params();
-    let s = slip();
-    let ground = 0.0;
-    let start = Apex::new(0.0, 0.9, 1.2);
-    let k = s.stiffness;
-    // Newton (secant) on phi for yd' = yd; with K_c = K_d and d = 0 the energy fixes z'.
-    let speed_error = |phi: Real| {
-        let h = hop(&p, &s, &start, &SlipControl::new(phi, k, k), ground, false).unwrap();
-        h.apex.yd - start.yd
-    };
-    let (mut a, mut b) = (0.05, 0.2);
-    let (mut fa, mut fb) = (speed_error(a), speed_error(b));
-    for _ in 0..50 {
-        if fb.abs() < 1e-14 {
-            break;
-        }
-        let c = b - fb * (b - a) / (fb - fa);
-        (a, fa) = (b, fb);
-        b = c;
-        fb = speed_error(b);
-    }
-    let h = hop(&p, &s, &start, &SlipControl::new(b, k, k), ground, false).unwrap();
-    assert!((h.apex.yd - start.yd).abs() < 1e-9, "yd {}", h.apex.yd);
-    assert!((h.apex.z - start.z).abs() < 1e-9, "z {}", h.apex.z);
-    assert!(h.apex.y > start.y, "the gait moves forward");
-    // And it is a fixed point: the next hop from there repeats it.
-    let h2 = hop(&p, &s, &h.apex, &SlipControl::new(b, k, k), ground, false).unwrap();
-    assert!((h2.apex.z - h.apex.z).abs() < 1e-9 && (h2.apex.yd - h.apex.yd).abs() < 1e-9);
-    assert!(((h2.apex.y - h.apex.y) - (h.apex.y - start.y)).abs() < 1e-9);
-}
-
-#[test]
 fn events_land_on_their_guards() {
     let p = params();
     let s = slip();
@@ -224,103 +173,4 @@ fn events_land_on_their_guards() {
         "body at {} vs wall {wall}",
         body.x
     );
-}
-
-#[test]
-fn a_very_stiff_leg_approaches_the_ball_bounce() {
-    let p = params();
-    let apex = Apex::new(0.0, 1.0, 1.5);
-    let phi: Real = 0.15;
-    let ground = 0.0;
-    let z_v = ground + p.leg_length() * phi.cos();
-    let ball = hop_dynamics::return_map(&p, &apex, &Control::new(1.0, phi, 0.0), z_v).unwrap();
-    let mut last = Real::INFINITY;
-    for k in [1e4, 1e5, 1e6, 1e7] {
-        let s = SlipParams {
-            stiffness: k,
-            limits: hop_slip::SlipLimits {
-                stiffness: hop_dynamics::Interval::new(k, k),
-                ..Default::default()
-            },
-            ..slip()
-        };
-        let h = hop(&p, &s, &apex, &SlipControl::new(phi, k, k), ground, false).unwrap();
-        let err = h.apex.max_abs_diff(&ball);
-        // The stance lasts pi sqrt(m / K): the error falls like K^(-1/2), 3.16 per decade.
-        assert!(err < last / 2.5, "error {err} at k {k} after {last}");
-        last = err;
-    }
-    assert!(last < 1e-2, "stiff-leg error {last}");
-}
-
-#[test]
-fn the_deadbeat_recovers_reachable_goals() {
-    let p = params();
-    let s = slip();
-    let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let options = DeadbeatOptions::default();
-    let mut solved = 0;
-    let total = 40;
-    for _ in 0..total {
-        let apex = Apex::new(0.0, rng.random_range(0.8..2.5), rng.random_range(0.0..2.5));
-        let truth = SlipControl::new(
-            rng.random_range(0.0..0.4),
-            rng.random_range(3000.0..6000.0),
-            rng.random_range(3000.0..6000.0),
-        );
-        let Ok(h) = hop(&p, &s, &apex, &truth, 0.0, false) else {
-            continue;
-        };
-        let ball = hop_dynamics::deadbeat(&p, &apex, &h.apex, 0.4).unwrap();
-        let start = from_ball(&p, &s, &apex, &ball);
-        let sol = solve(&p, &s, &apex, &h.apex, 0.0, &start, &options);
-        assert!(s.contains(&sol.control));
-        if sol.residual <= 1e-9 {
-            solved += 1;
-        }
-    }
-    assert!(solved >= total * 9 / 10, "solved {solved} of {total}");
-}
-
-#[test]
-fn bad_parameters_name_their_field() {
-    let p = params();
-    let field = |s: SlipParams| match s.validate(&p) {
-        Err(hop_slip::Error::InvalidParameter { field, .. })
-        | Err(hop_slip::Error::InvalidRange { field, .. }) => field,
-        Ok(()) => "ok",
-    };
-    assert_eq!(field(slip()), "ok");
-    assert_eq!(
-        field(SlipParams {
-            stiffness: -1.0,
-            ..slip()
-        }),
-        "stiffness"
-    );
-    assert_eq!(
-        field(SlipParams {
-            stiffness: 1e5,
-            ..slip()
-        }),
-        "limits.stiffness"
-    );
-    assert_eq!(
-        field(SlipParams {
-            damping: Real::NAN,
-            ..slip()
-        }),
-        "damping"
-    );
-    // Damping ratio 0.5: restitution 0.16, far beyond what a stiffness ratio of 8 makes up.
-    assert_eq!(
-        field(SlipParams {
-            damping: 63.0,
-            ..slip()
-        }),
-        "damping"
-    );
-    let mut no_neutral = slip();
-    no_neutral.limits.touchdown_angle = hop_dynamics::Interval::new(0.1, 0.5);
-    assert_eq!(field(no_neutral), "limits.touchdown_angle");
 }

@@ -1,0 +1,49 @@
+//! Parameter validation names the field.
+
+use hop_dynamics::Real;
+use hop_slip::SlipParams;
+
+use crate::common::{params, slip};
+
+#[test]
+fn bad_parameters_name_their_field() {
+    let p = params();
+    let field = |s: SlipParams| match s.validate(&p) {
+        Err(hop_slip::Error::InvalidParameter { field, .. })
+        | Err(hop_slip::Error::InvalidRange { field, .. }) => field,
+        Ok(()) => "ok",
+    };
+    assert_eq!(field(slip()), "ok");
+    assert_eq!(
+        field(SlipParams {
+            stiffness: -1.0,
+            ..slip()
+        }),
+        "stiffness"
+    );
+    assert_eq!(
+        field(SlipParams {
+            stiffness: 1e5,
+            ..slip()
+        }),
+        "limits.stiffness"
+    );
+    assert_eq!(
+        field(SlipParams {
+            damping: Real::NAN,
+            ..slip()
+        }),
+        "damping"
+    );
+    // Damping ratio 0.5: restitution 0.16, far beyond what a stiffness ratio of 8 makes up.
+    assert_eq!(
+        field(SlipParams {
+            damping: 63.0,
+            ..slip()
+        }),
+        "damping"
+    );
+    let mut no_neutral = slip();
+    no_neutral.limits.touchdown_angle = hop_dynamics::Interval::new(0.1, 0.5);
+    assert_eq!(field(no_neutral), "limits.touchdown_angle");
+}
