@@ -38,4 +38,4 @@ mod executive;
 mod slip;
 
 pub use executive::{Decision, DomainIndex, Executive, OpenLoop};
-pub use slip::{HandOver, SlipGait, SlipOpenLoop};
+pub use slip::{HandOver, SlipGait, SlipOpenLoop, sensed_hop};

@@ -8,16 +8,26 @@
 //! limits; the command then carries the SLIP control with the solve's residual and iterations.
 //! The policy choice is the inner controller's, unchanged: the ball's domains still decide.
 //!
-//! When `G_s` is out of the SLIP's reach, what the reactive loop needs is that the next apex lies
-//! in the domain of a later instance of the plan ([`HandOver`]). If the deadbeat misses `G_s`
-//! (on flat ground), a search over the controls (a grid over the limits, then a compass search) minimises the miss of `G_s`
-//! subject to `hand_over_depth(X') >= margin` ([`SlipGait::HAND_OVER_MARGIN`], 0 from a goal
-//! instance, whose goal is the plan's); failing that it takes the deepest hand-over found,
-//! and failing that the deadbeat's control.
+//! The gait's map: with [`SlipGait::with_terrain`] (the pipeline passes the **sensed** map, never
+//! the actual terrain, which the controller cannot know) a control is judged by [`sensed_hop`]:
+//! the simulator's bounce over that map (the foot's descent must end on a ground top, the leg
+//! and the foot's ascent must clear the steps), so a control whose foot would land in a hole or
+//! on a wall's face is no candidate. Without a terrain, flat ground at the section's height.
+//!
+//! When `G_s` is out of the SLIP's reach (on the gait's map), what the reactive loop needs is
+//! that the next apex lies in the domain of a later instance of the plan ([`HandOver`]). A search
+//! over the controls (a grid over the limits, then a compass search) minimises the miss of `G_s`
+//! subject to `depth(X') >= margin` ([`SlipGait::HAND_OVER_MARGIN`], 0 from a goal instance,
+//! whose goal is the plan's), where the depth is the smallest hand-over depth over the ground
+//! as mapped and moved by `-b` and `+b` ([`SlipGait::GROUND_BAND`]: the hand-over must survive a
+//! ground that is not where the map says); failing that it takes the deepest such hand-over
+//! found, failing that the smallest miss of a control that hops on the gait's map, and failing
+//! that the deadbeat's control.
 
-use hop_dynamics::{Apex, Params, Real, Vector3};
+use hop_dynamics::{Apex, Params, Real, Vector2, Vector3};
 use hop_sim::{Command, Controller, FnController, SlipCommand};
 use hop_slip::{DeadbeatOptions, DeadbeatSolution, SlipControl, SlipParams, apex_map};
+use hop_terrain::{ContactKind, Terrain};
 
 use crate::Executive;
 
@@ -50,7 +60,67 @@ impl<F> HandOver for FnController<F> {
     }
 }
 
-/// A candidate control with its next apex, miss of `G_s` and hand-over depth.
+/// Clearance of the foot over the ground at the start of the ascent, m (as in the simulator).
+const ASCENT_CLEARANCE: Real = 1e-9;
+
+/// The SLIP hop from `apex` with the control `u` over the terrain `terrain` as the gait controller
+/// sees it (the sensed map, no wind): the simulator's bounce in closed-form flights.
+///
+/// The leg swung to `phi` at the apex must be in free space; the foot's descent
+/// (`Terrain::first_contact` of the foot's arc) must end on the top of a ground piece, whose
+/// height is the stance's ground; the leg segment stays free during the stance
+/// (`Terrain::segment_is_free`); the foot, at its liftoff offset from the body, clears the
+/// terrain during the ascent (`Terrain::arc_is_free`). `None` when any of these fails or the
+/// stance fails. Where the foot lands on ground at height `h`, the result is bit for bit
+/// [`hop_slip::apex_map`] over flat ground at `h`.
+pub fn sensed_hop(
+    params: &Params,
+    slip: &SlipParams,
+    terrain: &Terrain,
+    apex: &Apex,
+    u: &SlipControl,
+) -> Option<Apex> {
+    let l0 = params.leg_length();
+    let g = params.gravity();
+    let (s, c) = u.touchdown_angle.sin_cos();
+    let body = Vector2::new(apex.y, apex.z);
+    let foot_at_apex = body + Vector2::new(l0 * s, -l0 * c);
+    if !(terrain.is_free(foot_at_apex.x, foot_at_apex.y)
+        && terrain.segment_is_free(foot_at_apex, body))
+    {
+        return None;
+    }
+    let contact = terrain.first_contact(foot_at_apex.x, foot_at_apex.y, apex.yd, g);
+    let ContactKind::Ground(piece) = contact.kind else {
+        return None;
+    };
+    let ground = terrain.pieces().get(piece)?.height;
+    let td = hop_slip::map::touchdown(params, apex, u.touchdown_angle, ground)?;
+    let free = |f: Vector2, b: Vector2| terrain.segment_is_free(f, b);
+    let stance = hop_slip::stance::integrate(params, slip, u, td.foot, td.velocity, &free, false);
+    if stance.failure.is_some() {
+        return None;
+    }
+    let liftoff = stance.end_body();
+    let velocity = stance.end_velocity();
+    let next = hop_slip::map::apex_after(params, liftoff, velocity)?;
+    // The foot's ascent: its apex, flown backwards down to the liftoff foot, over the terrain
+    // lowered by the clearance (so that the liftoff point itself is free).
+    let offset = td.foot - liftoff;
+    let lowered = terrain.shifted(0.0, -ASCENT_CLEARANCE);
+    lowered
+        .arc_is_free(
+            next.y + offset.x,
+            next.z + offset.y,
+            -velocity.x,
+            td.foot.y,
+            g,
+        )
+        .then_some(next)
+}
+
+/// A candidate control with its next apex (over the ground as mapped), miss of `G_s` and
+/// hand-over depth (the smallest over the ground band).
 #[derive(Debug, Clone, Copy)]
 struct Candidate {
     x: Vector3,
@@ -61,17 +131,20 @@ struct Candidate {
 
 impl Candidate {
     /// `true` when `self` is better than `other` with the margin `margin`: a hand-over with the
-    /// margin beats none, then the smaller miss; without the margin, the deeper hand-over.
+    /// margin (over the whole ground band) beats none, then the smaller miss; without the margin,
+    /// the deeper worst-case hand-over; without any, the smaller miss.
     fn better(&self, other: &Candidate, margin: Real) -> bool {
         let ok = |c: &Candidate| c.depth.is_some_and(|d| d >= margin);
         match (ok(self), ok(other)) {
             (true, false) => true,
             (false, true) => false,
             (true, true) => self.miss < other.miss,
-            (false, false) => {
-                let d = |c: &Candidate| c.depth.unwrap_or(Real::NEG_INFINITY);
-                d(self) > d(other)
-            }
+            (false, false) => match (self.depth, other.depth) {
+                (Some(a), Some(b)) => a > b,
+                (Some(_), None) => true,
+                (None, Some(_)) => false,
+                (None, None) => self.miss < other.miss,
+            },
         }
     }
 }
@@ -83,12 +156,18 @@ pub struct SlipGait<C> {
     params: Params,
     slip: SlipParams,
     options: DeadbeatOptions,
+    terrain: Option<Terrain>,
+    ground_band: Real,
     solves: Vec<DeadbeatSolution>,
 }
 
 impl<C> SlipGait<C> {
     /// Smallest safety depth of the next domain the search accepts without preferring depth.
     pub const HAND_OVER_MARGIN: Real = 0.2;
+
+    /// Default ground band, m: a hand-over must hold with the ground under the next touchdown
+    /// up to this much lower or higher than mapped ([`Self::with_ground_band`]).
+    pub const GROUND_BAND: Real = 0.1;
 
     /// Wraps `inner` for the SLIP `slip` on the hopper `params`.
     pub fn new(inner: C, params: Params, slip: SlipParams) -> Self {
@@ -97,8 +176,32 @@ impl<C> SlipGait<C> {
             params,
             slip,
             options: DeadbeatOptions::default(),
+            terrain: None,
+            ground_band: Self::GROUND_BAND,
             solves: Vec::new(),
         }
+    }
+
+    /// The gait's map sees `terrain` (the sensed map, never the actual terrain): candidate
+    /// controls are judged by [`sensed_hop`] over it instead of flat ground at the section's
+    /// height, so a foot that would land in a hole, on a wall's face or off its ground piece,
+    /// or a leg or foot that would meet a step, rules a control out.
+    pub fn with_terrain(mut self, terrain: Terrain) -> Self {
+        self.terrain = Some(terrain);
+        self
+    }
+
+    /// A hand-over must hold with the ground moved by up to `band` metres either way (the
+    /// smallest depth over the ground as mapped, `-band` and `+band`; default
+    /// [`Self::GROUND_BAND`]); 0 checks the ground as mapped only. Non-finite or negative values
+    /// are taken as 0.
+    pub fn with_ground_band(mut self, band: Real) -> Self {
+        self.ground_band = if band.is_finite() && band > 0.0 {
+            band
+        } else {
+            0.0
+        };
+        self
     }
 
     /// The wrapped controller.
@@ -122,6 +225,50 @@ impl<C: HandOver> SlipGait<C> {
         }
     }
 
+    /// The next apex from `measured` with `u` as the gait sees it: over the sensed terrain when
+    /// it has one ([`sensed_hop`]), else over flat ground at `ground`.
+    fn gait_map(&self, measured: &Apex, u: &SlipControl, ground: Real) -> Option<Apex> {
+        self.gait_map_moved(measured, u, ground, 0.0)
+    }
+
+    /// [`Self::gait_map`] with the ground (the sensed terrain, or the flat ground) moved by `dz`.
+    fn gait_map_moved(
+        &self,
+        measured: &Apex,
+        u: &SlipControl,
+        ground: Real,
+        dz: Real,
+    ) -> Option<Apex> {
+        match &self.terrain {
+            Some(t) if dz == 0.0 => sensed_hop(&self.params, &self.slip, t, measured, u),
+            Some(t) => sensed_hop(&self.params, &self.slip, &t.shifted(0.0, dz), measured, u),
+            None => apex_map(&self.params, &self.slip, measured, u, ground + dz),
+        }
+    }
+
+    /// The hand-over depth of the control `u` whose next apex is `apex` (over the ground as
+    /// mapped): with a ground band `b > 0`, the smallest depth over the ground as mapped and
+    /// moved by `-b` and `+b` (`None` when any of the three hands over to no later domain).
+    fn depth(
+        &self,
+        measured: &Apex,
+        u: &SlipControl,
+        ground: Real,
+        from: usize,
+        apex: &Apex,
+    ) -> Option<Real> {
+        let depth = self.inner.hand_over_depth(from, apex)?;
+        if self.ground_band <= 0.0 {
+            return Some(depth);
+        }
+        [-self.ground_band, self.ground_band]
+            .iter()
+            .try_fold(depth, |acc, &dz| {
+                let moved = self.gait_map_moved(measured, u, ground, dz)?;
+                Some(acc.min(self.inner.hand_over_depth(from, &moved)?))
+            })
+    }
+
     fn candidate(
         &self,
         measured: &Apex,
@@ -131,12 +278,12 @@ impl<C: HandOver> SlipGait<C> {
         x: Vector3,
     ) -> Option<Candidate> {
         let u = SlipControl::new(x.x, x.y.exp(), x.z.exp());
-        let apex = apex_map(&self.params, &self.slip, measured, &u, ground)?;
+        let apex = self.gait_map(measured, &u, ground)?;
         let miss = (apex.to_vec3() - goal.to_vec3()).abs().max_element();
         if !miss.is_finite() {
             return None;
         }
-        let depth = self.inner.hand_over_depth(from, &apex);
+        let depth = self.depth(measured, &u, ground, from, &apex);
         Some(Candidate {
             x,
             apex,
@@ -181,7 +328,9 @@ impl<C: HandOver> SlipGait<C> {
                 }
             }
         }
-        best.depth?;
+        if best.depth.is_none() && !best.miss.is_finite() {
+            return None;
+        }
         // Compass search around the best grid point, halving the step.
         let mut step = Vector3::new(
             (phi_hi - phi_lo) / (PHI - 1) as Real,
@@ -234,17 +383,36 @@ impl<C: Controller + HandOver> Controller for SlipGait<C> {
             iterations = solution.iterations,
             "SLIP deadbeat"
         );
-        if let (Some(from), Some(apex)) = (command.policy, solution.apex) {
+        if let (Some(from), Some(flat)) = (command.policy, solution.apex) {
             let u = solution.control;
             let x = Vector3::new(u.touchdown_angle, u.compression.ln(), u.decompression.ln());
-            let depth = self.inner.hand_over_depth(from, &apex);
-            let deadbeat = Candidate {
-                x,
-                apex,
-                miss: solution.residual,
-                depth,
+            // The deadbeat's control as the gait's map sees it (over the sensed terrain the
+            // foot may land elsewhere, or the hop fail: then it is no hand-over at all).
+            let deadbeat = match &self.terrain {
+                None => Candidate {
+                    x,
+                    apex: flat,
+                    miss: solution.residual,
+                    depth: self.depth(measured, &u, ground, from, &flat),
+                },
+                Some(_) => match self.gait_map(measured, &u, ground) {
+                    Some(apex) => Candidate {
+                        x,
+                        apex,
+                        miss: (apex.to_vec3() - goal.to_vec3()).abs().max_element(),
+                        depth: self.depth(measured, &u, ground, from, &apex),
+                    },
+                    None => Candidate {
+                        x,
+                        apex: flat,
+                        miss: Real::INFINITY,
+                        depth: None,
+                    },
+                },
             };
-            if solution.residual > self.options.tolerance
+            solution.apex = deadbeat.miss.is_finite().then_some(deadbeat.apex);
+            solution.residual = deadbeat.miss;
+            if deadbeat.miss > self.options.tolerance
                 && let Some(best) = self.hand_over_search(measured, &goal, ground, from, deadbeat)
             {
                 solution.control =

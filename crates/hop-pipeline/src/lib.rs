@@ -350,7 +350,8 @@ impl Prepared {
                 (run, executive.decisions().to_vec())
             }
             Plant::Slip(slip) => {
-                let mut gait = SlipGait::new(executive, s.params, slip);
+                let mut gait =
+                    SlipGait::new(executive, s.params, slip).with_terrain(s.sensed.clone());
                 let run = simulate_plant(
                     &s.params,
                     &s.plant,

@@ -191,7 +191,7 @@ fn robust_scenario_reactive_survives_every_seed_open_loop_none() {
 }
 
 #[test]
-fn slip_scenarios_reach_the_goal_and_disturbed_open_loop_crashes() {
+fn slip_scenarios_reach_the_goal_and_disturbed_open_loops_crash() {
     let (_, runs) = scenario("fig7-slip");
     assert_eq!(
         runs.reactive.outcome,
@@ -213,6 +213,18 @@ fn slip_scenarios_reach_the_goal_and_disturbed_open_loop_crashes() {
     assert!(
         matches!(runs.open_loop.outcome, Outcome::Crashed { .. }),
         "fig8-slip open loop {}",
+        runs.open_loop.outcome
+    );
+    // The unmapped dip under the first hop: the reactive SLIP recovers, the replay crashes.
+    let (_, runs) = scenario("fig9-slip");
+    assert_eq!(
+        runs.reactive.outcome,
+        Outcome::ReachedGoal,
+        "fig9-slip reactive"
+    );
+    assert!(
+        matches!(runs.open_loop.outcome, Outcome::Crashed { .. }),
+        "fig9-slip open loop {}",
         runs.open_loop.outcome
     );
 }
