@@ -6,7 +6,10 @@
 //! policy's section height (started from the ball's control through the correspondences, within
 //! the SLIP limits) and reports the fraction solved to the tolerance, the residual distribution,
 //! the iterations and the time per solve. Twice: with the ball's policy limits `U` (the file's)
-//! and with the SLIP-derived ones (`hop_pipeline::slip_generation`), which change `G_f`.
+//! and with the SLIP-derived ones (`hop_pipeline::slip_generation`), which change `G_f`; then
+//! with limits derived per energy level and forward-speed band on sections as short as the
+//! band's stance-shift range (`hop_pipeline::slip_banded_generations`), the solved fraction
+//! printed per band.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -34,6 +37,17 @@ pub struct Args {
     /// A solve counts as solved when its residual is at most this (m, m, m/s).
     #[arg(long, default_value_t = 1e-6)]
     tolerance: f64,
+    /// Forward-speed bands of the banded SLIP limits (per energy level and band).
+    #[arg(long, default_value_t = 5)]
+    bands: usize,
+    /// Shrinks the banded limits' `k` (in log scale, towards 1) and `theta` (towards 0) to this
+    /// fraction of their derived width: the derived ranges are per control, and their box is
+    /// not inside the SLIP's joint reach (`1`: as derived).
+    #[arg(long, default_value_t = 1.0)]
+    shrink: f64,
+    /// Shortest section of the banded SLIP limits, m.
+    #[arg(long, default_value_t = 0.01)]
+    min_section: f64,
     /// Write the residual distributions (SVG) here; default `out/<scenario>-deadbeat.svg`.
     #[arg(long, value_name = "OUT.svg")]
     figure: Option<PathBuf>,
@@ -46,22 +60,45 @@ struct Measured {
     seconds: f64,
     skipped: usize,
     policies: usize,
+    generated: usize,
     pinned: usize,
+    /// Per generation: solves, solved.
+    by_generation: Vec<(usize, usize)>,
 }
 
 fn measure(
     scenario: &hop_scenario::Scenario,
     slip: &hop_slip::SlipParams,
-    generation: &GenerationParams,
+    generations: &[(GenerationParams, bool)],
     args: &Args,
 ) -> anyhow::Result<Measured> {
     let model = Model::new(scenario.params, &scenario.sensed);
-    let generated = hop_regions::generate(&model, generation)?;
-    let usable: Vec<_> = generated
-        .policies
+    let generated = generations
         .iter()
-        .filter(|p| p.domain_box().is_some() && p.goal_box().is_some())
+        .map(|(g, stops)| Ok((hop_regions::generate(&model, g)?, *stops)))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let usable: Vec<_> = generated
+        .iter()
+        .enumerate()
+        .flat_map(|(i, (generated, stops))| {
+            generated
+                .policies
+                .iter()
+                .filter(move |p| *stops || !p.kind().is_stop())
+                .map(move |p| (i, p))
+        })
+        .filter(|(_, p)| p.domain_box().is_some() && p.goal_box().is_some())
         .collect();
+    let total: usize = generated
+        .iter()
+        .map(|(generated, stops)| {
+            generated
+                .policies
+                .iter()
+                .filter(|p| *stops || !p.kind().is_stop())
+                .count()
+        })
+        .sum();
     if usable.is_empty() {
         return Ok(Measured {
             residuals: Vec::new(),
@@ -69,7 +106,9 @@ fn measure(
             seconds: 0.0,
             skipped: args.samples,
             policies: 0,
+            generated: total,
             pinned: 0,
+            by_generation: Vec::new(),
         });
     }
     let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
@@ -81,11 +120,13 @@ fn measure(
         seconds: 0.0,
         skipped: 0,
         policies: usable.len(),
+        generated: total,
         pinned: 0,
+        by_generation: vec![(0, 0); generations.len()],
     };
     let k = slip.limits.stiffness;
     for _ in 0..args.samples {
-        let p = usable[rng.random_range(0..usable.len())];
+        let (from, p) = usable[rng.random_range(0..usable.len())];
         let (Some(x), Some(goal)) = (
             p.sample_domain(&model, &mut rng, 500),
             p.sample_goal(&model, &mut rng, 500),
@@ -111,6 +152,10 @@ fn measure(
             m.pinned += 1;
         }
         m.residuals.push(sol.residual);
+        m.by_generation[from].0 += 1;
+        if sol.residual <= args.tolerance {
+            m.by_generation[from].1 += 1;
+        }
         m.iterations.push(sol.iterations);
     }
     Ok(m)
@@ -170,8 +215,67 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "us/solve"
     );
     let mut all = Vec::new();
-    for (label, generation) in [("ball", &ball), ("slip-derived", &derived)] {
-        let m = measure(&scenario, &slip, generation, args)?;
+    let banded = hop_pipeline::slip_banded_generations(
+        &scenario.params,
+        &slip,
+        &ball,
+        args.bands,
+        args.min_section,
+    );
+    for b in &banded {
+        let g = &b.generation;
+        crate::say!(
+            "banded: energy [{:.2}, {:.2}] speed [{:.2}, {:.2}]: k [{:.3}, {:.3}], theta [{:.3}, {:.3}], exit shift [{:.4}, {:.4}], stop shift [{:.4}, {:.4}], sections {:.4} m",
+            g.energy_levels[0].lo,
+            g.energy_levels[0].hi,
+            g.forward_speed.lo,
+            g.forward_speed.hi,
+            g.k.lo,
+            g.k.hi,
+            g.theta.lo,
+            g.theta.hi,
+            g.exit_shift.lo,
+            g.exit_shift.hi,
+            g.stop_shift.lo,
+            g.stop_shift.hi,
+            g.section_length
+        );
+    }
+    let f = args.shrink.clamp(0.0, 1.0);
+    let banded: Vec<(GenerationParams, bool)> = banded
+        .into_iter()
+        .map(|b| {
+            let mut g = b.generation;
+            g.k = hop_dynamics::Interval::new((g.k.lo.ln() * f).exp(), (g.k.hi.ln() * f).exp());
+            g.theta = hop_dynamics::Interval::new(g.theta.lo * f, g.theta.hi * f);
+            (g, b.stops)
+        })
+        .collect();
+    let settings: [(&str, Vec<(GenerationParams, bool)>); 3] = [
+        ("ball", vec![(ball.clone(), true)]),
+        ("slip-derived", vec![(derived.clone(), true)]),
+        ("slip-banded", banded),
+    ];
+    for (label, generations) in &settings {
+        let label = *label;
+        let m = measure(&scenario, &slip, generations, args)?;
+        crate::say!(
+            "{label}: {} policies generated, {} with non-empty D and G_f",
+            m.generated,
+            m.policies
+        );
+        if generations.len() > 1 {
+            for ((g, _), (n, ok)) in generations.iter().zip(&m.by_generation) {
+                crate::say!(
+                    "  energy [{:.2}, {:.2}] speed [{:.2}, {:.2}]: {ok} of {n} solved ({:.1}%)",
+                    g.energy_levels[0].lo,
+                    g.energy_levels[0].hi,
+                    g.forward_speed.lo,
+                    g.forward_speed.hi,
+                    100.0 * *ok as f64 / (*n).max(1) as f64
+                );
+            }
+        }
         all.push((label, m.residuals.clone()));
         let mut sorted = m.residuals.clone();
         sorted.sort_by(f64::total_cmp);
@@ -223,7 +327,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let series: Vec<(&str, &[f64])> = all.iter().map(|(l, v)| (*l, v.as_slice())).collect();
     let title = format!(
-        "{}: SLIP deadbeat residuals, policy limits U of the ball and SLIP-derived",
+        "{}: SLIP deadbeat residuals, policy limits U of the ball, SLIP-derived, SLIP per band",
         scenario.name
     );
     let path = args

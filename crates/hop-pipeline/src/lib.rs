@@ -491,6 +491,96 @@ pub fn slip_generation(
     (generation, limits)
 }
 
+/// One generation of [`slip_banded_generations`]: the policies of one energy level and one
+/// forward-speed band, with limits `U` derived from the SLIP hops of that band only.
+#[derive(Debug, Clone)]
+pub struct BandedGeneration {
+    /// What to generate (one energy level, the band's forward speeds, its own `U` and sections).
+    pub generation: GenerationParams,
+    /// The SLIP's limits over the band's states (not widened).
+    pub limits: DerivedLimits,
+    /// Whether the stopping kinds of this generation belong to the band (only the slowest band:
+    /// stopping kinds take speeds up to `stop_speed` whatever `forward_speed` is).
+    pub stops: bool,
+}
+
+/// Policies whose limits `U` lie inside what the SLIP realises over their own domain: per energy
+/// level of `g` and per forward-speed band (`bands` equal bands over `[0, forward_speed.hi]`,
+/// the first at least `stop_speed` wide), a reach table over the band's states (five speeds of
+/// the band times four energies of the level) and the derived limits of those states only, the
+/// stance shifts **not** widened. The section length is half the derived forward-shift band (a
+/// goal of `G_f` must be reached from every touchdown of a section), at most `g`'s and at least
+/// `min_section`. For measuring the deadbeat (`xtask slip-deadbeat`); too many policies for
+/// the prepares graph.
+pub fn slip_banded_generations(
+    params: &hop_dynamics::Params,
+    slip: &hop_slip::SlipParams,
+    g: &GenerationParams,
+    bands: usize,
+    min_section: f64,
+) -> Vec<BandedGeneration> {
+    let bands = bands.max(1);
+    let top = g.forward_speed.hi.max(g.stop_speed);
+    let first = (top / bands as f64).max(g.stop_speed).min(top);
+    let edges: Vec<f64> = std::iter::once(0.0)
+        .chain((0..bands).map(|i| first + (top - first) * i as f64 / (bands - 1).max(1) as f64))
+        .collect();
+    let edges = if bands == 1 { vec![0.0, top] } else { edges };
+    let g_acc = params.gravity();
+    let mut out = Vec::new();
+    for level in &g.energy_levels {
+        for (j, w) in edges.windows(2).enumerate() {
+            let band = Interval::new(w[0], w[1]);
+            let rows_at = |speeds: &[f64]| -> Vec<hop_slip::ReachRow> {
+                let mut rows = Vec::new();
+                for &v in speeds {
+                    for e in 0..4 {
+                        let energy = level.lerp(e as f64 / 3.0);
+                        let h = energy - v * v / (2.0 * g_acc);
+                        if h >= g.apex_height.lo && h <= g.apex_height.hi {
+                            rows.push(hop_slip::reach_row(params, slip, h, v));
+                        }
+                    }
+                }
+                rows
+            };
+            let speeds: Vec<f64> = (0..5).map(|i| band.lerp(i as f64 / 4.0)).collect();
+            let moving = rows_at(&speeds);
+            if moving.is_empty() {
+                continue;
+            }
+            let slow = if j == 0 {
+                rows_at(&[0.0, 0.5 * g.stop_speed, g.stop_speed])
+            } else {
+                Vec::new()
+            };
+            let limits =
+                hop_slip::derived_limits(&moving, &slow, g.k, g.theta, g.exit_shift, g.stop_shift);
+            let width = (limits.exit_shift.hi - limits.exit_shift.lo).min(if j == 0 {
+                limits.stop_shift.hi - limits.stop_shift.lo
+            } else {
+                f64::INFINITY
+            });
+            let section_length = (0.5 * width).clamp(min_section, g.section_length);
+            out.push(BandedGeneration {
+                generation: GenerationParams {
+                    section_length,
+                    forward_speed: band,
+                    energy_levels: vec![*level],
+                    k: limits.k,
+                    theta: limits.theta,
+                    exit_shift: limits.exit_shift,
+                    stop_shift: limits.stop_shift,
+                    ..g.clone()
+                },
+                limits,
+                stops: j == 0,
+            });
+        }
+    }
+    out
+}
+
 /// One seed of a study.
 #[derive(Debug, Clone)]
 pub struct StudyRun {

@@ -1,5 +1,6 @@
 //! End-to-end tests over the repository's scenarios.
 
+mod banded;
 mod gate;
 
 use std::path::Path;

@@ -1,0 +1,93 @@
+//! SLIP limits per energy level and speed band (`slip_banded_generations`): inside the ball's
+//! limits, sections shorter than the band's shift range, and goals the SLIP deadbeat reaches.
+
+use hop_dynamics::{Interval, Params};
+use hop_pipeline::slip_banded_generations;
+use hop_regions::{GenerationParams, Kind, Model};
+use hop_slip::{DeadbeatOptions, SlipParams};
+use hop_terrain::{PieceSpec, Terrain};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// The fraction of `n` sampled (state in D, goal in G_f) pairs of the forward policies of
+/// `g` on flat ground that the SLIP deadbeat solves to 1e-6.
+fn solved_fraction(g: &GenerationParams, n: usize) -> f64 {
+    let params = Params::default();
+    let slip = SlipParams::default();
+    let terrain = Terrain::new(&[PieceSpec::ground(0.0, 3.0, 0.0)]).unwrap();
+    let model = Model::new(params, &terrain);
+    let generated = hop_regions::generate(&model, g).unwrap();
+    let usable: Vec<_> = generated
+        .policies
+        .iter()
+        .filter(|p| p.kind() == Kind::Ff && p.domain_box().is_some() && p.goal_box().is_some())
+        .collect();
+    assert!(!usable.is_empty());
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let (mut solves, mut solved) = (0, 0);
+    for i in 0..n {
+        let p = usable[i * 7919 % usable.len()];
+        let (Some(x), Some(goal)) = (
+            p.sample_domain(&model, &mut rng, 500),
+            p.sample_goal(&model, &mut rng, 500),
+        ) else {
+            continue;
+        };
+        let ball = p.control(&model, &x, &goal).unwrap();
+        let start = hop_slip::from_ball(&params, &slip, &x, &ball);
+        let sol = hop_slip::solve(
+            &params,
+            &slip,
+            &x,
+            &goal,
+            p.section().height,
+            &start,
+            &DeadbeatOptions::default(),
+        );
+        solves += 1;
+        if sol.residual <= 1e-6 {
+            solved += 1;
+        }
+    }
+    assert!(solves >= n / 2, "{solves} of {n} samples");
+    solved as f64 / solves as f64
+}
+
+#[test]
+fn banded_limits_make_the_ball_goals_of_a_fast_band_slip_goals() {
+    let params = Params::default();
+    let slip = SlipParams::default();
+    let ball = GenerationParams {
+        energy_levels: vec![Interval::new(0.2, 0.7)],
+        forward_speed: Interval::new(0.0, 1.5),
+        ..GenerationParams::default()
+    };
+    let banded = slip_banded_generations(&params, &slip, &ball, 3, 0.01);
+    assert_eq!(banded.len(), 3);
+    let inside = |a: Interval, b: Interval| a.lo >= b.lo - 1e-12 && a.hi <= b.hi + 1e-12;
+    for (i, b) in banded.iter().enumerate() {
+        let g = &b.generation;
+        assert_eq!(g.energy_levels, ball.energy_levels);
+        assert!(
+            (g.forward_speed.lo - 0.5 * i as f64).abs() < 1e-12,
+            "{:?}",
+            g.forward_speed
+        );
+        assert!(inside(g.k, ball.k) && inside(g.theta, ball.theta));
+        assert!(inside(g.exit_shift, ball.exit_shift), "{:?}", g.exit_shift);
+        let half = 0.5 * (g.exit_shift.hi - g.exit_shift.lo);
+        assert!(g.section_length >= 0.01 && g.section_length <= ball.section_length);
+        assert!(g.section_length <= half.max(0.01) + 1e-12);
+        assert_eq!(b.stops, i == 0);
+    }
+    // The fast band: its goals are SLIP goals; with the ball's limits on the same speeds, not.
+    let fast = &banded[2].generation;
+    let with_band = solved_fraction(fast, 24);
+    assert!(with_band >= 0.9, "banded: {with_band}");
+    let ball_fast = GenerationParams {
+        forward_speed: fast.forward_speed,
+        ..ball.clone()
+    };
+    let with_ball = solved_fraction(&ball_fast, 24);
+    assert!(with_ball <= 0.5, "ball limits: {with_ball}");
+}
