@@ -136,6 +136,7 @@ fn with_mapping_log(json: &str, m: &hop_pipeline::MappingRun) -> Option<String> 
                 "repair_s": h.repair.time.as_secs_f64(),
                 "replan_s": h.plan_time.as_secs_f64(),
                 "plan_failed": h.plan_failed,
+                "unobserved": h.unobserved,
                 "policy_name": policy,
                 "hands_over_to": next,
             })

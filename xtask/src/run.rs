@@ -142,7 +142,7 @@ fn print_mapping(p: &Prepared, m: &hop_pipeline::MappingRun) {
         let changed = h.map_changes > 0;
         let dash = |v: String| if changed { v } else { "-".to_string() };
         crate::say!(
-            "{:>4} {:>7.3} {:>8} {:>12} {:>9} {:>7} {:>9} {:>8}  {} -> {}{}",
+            "{:>4} {:>7.3} {:>8} {:>12} {:>9} {:>7} {:>9} {:>8}  {} -> {}{}{}",
             h.hop,
             apex.state.y,
             h.map_changes,
@@ -153,7 +153,12 @@ fn print_mapping(p: &Prepared, m: &hop_pipeline::MappingRun) {
             dash(seconds(h.plan_time)),
             policy.as_deref().unwrap_or("none"),
             next.as_deref().unwrap_or("goal"),
-            if h.plan_failed { "  (plan failed)" } else { "" }
+            if h.plan_failed { "  (plan failed)" } else { "" },
+            if h.unobserved {
+                "  (over unobserved terrain)"
+            } else {
+                ""
+            }
         );
         if changed {
             repairs.push(h.repair.time.as_secs_f64());

@@ -8,6 +8,8 @@
 
 use std::time::{Duration, Instant};
 
+use hop_dynamics::flight::touchdown;
+use hop_dynamics::map::{liftoff_position, liftoff_velocity};
 use hop_dynamics::{Apex, Interval, Real};
 use hop_executive::{Decision, DomainIndex};
 use hop_graph::GraphOptions;
@@ -36,6 +38,12 @@ pub struct MappingSetup {
     /// the instances whose domain holds the apex, the first by priority whose prepared policy's
     /// section was observed, else the first.
     pub observed_handover: bool,
+    /// Nothing is known but what was observed (`unknown_beyond`): commit only to hops whose
+    /// descent, stance, ascent to the goal point and the descent after it (onto the policy the
+    /// goal prepares) lie in observed terrain, when any holding instance has one
+    /// ([`MappingExecutive::hop_is_observed`]). The map elsewhere is a guess the planner plans
+    /// over, never one the hopper lands on.
+    pub observed_only: bool,
 }
 
 /// The stretch a touchdown at `y` stands for: the section under it, else `half` either side.
@@ -60,6 +68,9 @@ pub struct HopLog {
     pub plan_time: Duration,
     /// `true` when the planner failed on the new map (no instance is left).
     pub plan_failed: bool,
+    /// With [`MappingSetup::observed_only`]: `true` when no hand-over of a holding policy stayed
+    /// over observed terrain, so the hop chosen (the plan's) lands on or flies over a guess.
+    pub unobserved: bool,
 }
 
 /// The mapping executive, a [`Controller`].
@@ -177,8 +188,67 @@ impl MappingExecutive {
         log
     }
 
-    /// The decision at `measured` over the current plan.
-    fn decide_at(&self, measured: &Apex) -> Option<Decision> {
+    /// Whether the hop of policy `p` from `measured` to the goal point `goal`, followed by the
+    /// descent onto the section of `next` (none for a goal instance), stays over observed
+    /// terrain: the stretch from the apex over the touchdown point, the stance shift to the
+    /// liftoff point, the ascent to `goal` and the descent from there to the next touchdown.
+    /// Every arc of a hop is monotone in `y` and the stance shift runs along the surface, so the
+    /// hull of those points holds all the terrain the hop can meet up to the next landing.
+    fn hop_is_observed(&self, p: usize, measured: &Apex, goal: &Apex, next: Option<usize>) -> bool {
+        let policies = &self.network.generated.policies;
+        let Some(p) = policies.get(p) else {
+            return false;
+        };
+        let params = self.network.model.params();
+        let Some(td) = touchdown(params, measured, p.surface_height()) else {
+            return false;
+        };
+        let Some(v) = liftoff_velocity(params, goal, p.surface_height()) else {
+            return false;
+        };
+        let liftoff = liftoff_position(params, goal, v);
+        let (mut lo, mut hi) = (measured.y.min(td.y), measured.y.max(td.y));
+        for y in [liftoff, goal.y] {
+            (lo, hi) = (lo.min(y), hi.max(y));
+        }
+        if let Some(next) = next {
+            let Some(td_next) = policies
+                .get(next)
+                .and_then(|q| touchdown(params, goal, q.surface_height()))
+            else {
+                return false;
+            };
+            (lo, hi) = (lo.min(td_next.y), hi.max(td_next.y));
+        }
+        lo <= hi && self.map.is_seen(Interval::new(lo, hi))
+    }
+
+    /// The hand-overs from policy `id` under the current plan, as `(goal point, next policy,
+    /// value)` with `value = cost + P(next)` (the goal instance: the goal, none, 0). The plan's
+    /// own instance is the one of least value; the others are every edge to an instance.
+    fn options(&self, plan: &Plan, id: usize) -> Vec<(Apex, Option<usize>, Real)> {
+        let mut out = Vec::new();
+        if let Some(instance) = plan.instance(id) {
+            if instance.prepares.is_none() {
+                out.push((instance.goal, None, instance.priority));
+            }
+        }
+        let edges = self.network.graph.edges();
+        let first = edges.partition_point(|e| e.from < id);
+        for e in edges[first..].iter().take_while(|e| e.from == id) {
+            if let Some(next) = plan.instance(e.to) {
+                out.push((
+                    e.witness,
+                    Some(e.to),
+                    self.setup.planner.cost(e) + next.priority,
+                ));
+            }
+        }
+        out
+    }
+
+    /// The decision at `measured` over the current plan, with the policy it hands over to.
+    fn decide_at(&self, measured: &Apex) -> Option<(Decision, Option<usize>)> {
         let plan = self.plan.as_ref()?;
         let n = &self.network;
         let policies = &n.generated.policies;
@@ -188,6 +258,49 @@ impl MappingExecutive {
                     && p.domain_contains(&n.model, measured)
             })
         };
+        let candidates = self.index.candidates(measured.y);
+        let last = self.last_priority.unwrap_or(Real::INFINITY);
+        let decide = |id: usize, goal: Apex, next: Option<usize>, value: Real| {
+            let control = policies.get(id)?.control(&n.model, measured, &goal)?;
+            Some((
+                Decision {
+                    policy: id,
+                    goal,
+                    priority: value,
+                    control,
+                },
+                next,
+            ))
+        };
+        if self.setup.observed_only {
+            // Every hand-over of every holding policy whose hop stays over observed terrain: the
+            // least value among those that make progress (value below the last choice's, so
+            // that the choice cannot loop while the plan stands), else the least value.
+            let mut progress: Option<(Real, usize, Apex, Option<usize>)> = None;
+            let mut any: Option<(Real, usize, Apex, Option<usize>)> = None;
+            for id in candidates.iter().copied().filter(|id| holds(id)) {
+                for (goal, next, value) in self.options(plan, id) {
+                    if any.is_some_and(|(v, ..)| v <= value)
+                        && (value >= last || progress.is_some_and(|(v, ..)| v <= value))
+                    {
+                        continue;
+                    }
+                    if !self.hop_is_observed(id, measured, &goal, next) {
+                        continue;
+                    }
+                    let option = Some((value, id, goal, next));
+                    if any.is_none_or(|(v, ..)| value < v) {
+                        any = option;
+                    }
+                    if value < last && progress.is_none_or(|(v, ..)| value < v) {
+                        progress = option;
+                    }
+                }
+            }
+            if let Some((value, id, goal, next)) = progress.or(any) {
+                return decide(id, goal, next, value);
+            }
+        }
         // How many hand-overs along the plan from `id` land on observed ground (at most 2; a
         // goal instance ends the chain on the ground it stands on).
         let observed_steps = |id: usize| {
@@ -208,23 +321,12 @@ impl MappingExecutive {
             }
             steps
         };
-        let mut holding = self
-            .index
-            .candidates(measured.y)
-            .iter()
-            .copied()
-            .filter(|id| holds(id));
+        let mut holding = candidates.iter().copied().filter(|id| holds(id));
         let id = if self.setup.observed_handover {
             // Only instances that make progress along this plan (priority below the last one's),
             // so that preferring observed ground cannot loop; the best of them by observed steps.
-            let last = self.last_priority.unwrap_or(Real::INFINITY);
             let progress = |id: &usize| plan.instance(*id).is_some_and(|i| i.priority < last);
-            let first = self
-                .index
-                .candidates(measured.y)
-                .iter()
-                .copied()
-                .find(|id| holds(id));
+            let first = candidates.iter().copied().find(|id| holds(id));
             let mut best: Option<(usize, usize)> = None;
             for id in holding.filter(progress) {
                 let steps = observed_steps(id);
@@ -240,13 +342,7 @@ impl MappingExecutive {
             holding.next()?
         };
         let instance = plan.instance(id)?;
-        let control = policies[id].control(&n.model, measured, &instance.goal)?;
-        Some(Decision {
-            policy: id,
-            goal: instance.goal,
-            priority: instance.priority,
-            control,
-        })
+        decide(id, instance.goal, instance.prepares, instance.priority)
     }
 }
 
@@ -259,12 +355,17 @@ impl Controller for MappingExecutive {
         let hop = self.decisions.len();
         let log = self.update(hop);
         self.log.push(log);
-        let decision = self.decide_at(measured);
+        let chosen = self.decide_at(measured);
+        if let (true, Some((d, next))) = (self.setup.observed_only, chosen) {
+            let unobserved = !self.hop_is_observed(d.policy, measured, &d.goal, next);
+            if let Some(log) = self.log.last_mut() {
+                log.unobserved = unobserved;
+            }
+        }
+        let decision = chosen.map(|(d, _)| d);
         let policies = &self.network.generated.policies;
         let name = |id: usize| policies.get(id).map(|p| p.name().to_string());
-        let next = decision
-            .and_then(|d| self.plan.as_ref()?.instance(d.policy)?.prepares)
-            .and_then(name);
+        let next = chosen.and_then(|(_, next)| next).and_then(name);
         self.names
             .push((decision.and_then(|d| name(d.policy)), next));
         self.decisions.push(decision);

@@ -283,9 +283,10 @@ impl Prepared {
         }
     }
 
-    /// The mapping executive on the actual terrain, sensing as the scenario says; `None` when its
-    /// map options are invalid (validation rules them out).
-    pub fn mapping_run(&self, disturbances: &Disturbances) -> Option<MappingRun> {
+    /// The mapping executive deployed over this preparation (the prior map, its network and
+    /// plan), set up as the scenario says; `None` when its map options are invalid (validation
+    /// rules them out).
+    pub fn mapping_executive(&self) -> Option<MappingExecutive> {
         let s = &self.scenario;
         let network = Network {
             model: self.model.clone(),
@@ -302,8 +303,16 @@ impl Prepared {
                 min_piece: s.generation.section_length,
             },
             observed_handover: s.sensing.sensor.horizon.is_some(),
+            observed_only: s.sensing.unknown_beyond,
         };
-        let mut executive = MappingExecutive::new(network, self.plan.clone(), setup).ok()?;
+        MappingExecutive::new(network, self.plan.clone(), setup).ok()
+    }
+
+    /// The mapping executive on the actual terrain, sensing as the scenario says; `None` when its
+    /// map options are invalid (validation rules them out).
+    pub fn mapping_run(&self, disturbances: &Disturbances) -> Option<MappingRun> {
+        let s = &self.scenario;
+        let mut executive = self.mapping_executive()?;
         let run = simulate_sensing(
             &s.params,
             &s.actual,

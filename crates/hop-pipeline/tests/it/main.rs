@@ -63,12 +63,9 @@ fn summary(p: &Prepared, runs: &Runs) -> String {
     out
 }
 
-/// Mapping scenarios that do not reach the goal today, with the reason (docs/mapping.md).
-const KNOWN_MAPPING_FAILURES: &[(&str, &str)] = &[(
-    "fig7-horizon",
-    "since the 0.05-3.5 m envelope and clearance-scored witnesses, the executive commits at y = 7 \
-     to a hand-over onto unseen ground behind the 0.6 m wall and lands in the unseen hole",
-)];
+/// Mapping scenarios that do not reach the goal today, with the reason (docs/mapping.md); none
+/// since the executive commits only to hops over observed terrain (fig7-horizon was listed).
+const KNOWN_MAPPING_FAILURES: &[(&str, &str)] = &[];
 
 #[test]
 fn scenario_snapshots() {
@@ -83,6 +80,20 @@ fn scenario_snapshots() {
         // for the known failures below, which must keep failing the same way until they are
         // fixed (then remove them from the list): a change of either kind shows here.
         if let Some(m) = &runs.mapping {
+            // Over unknown terrain every hop of the repository's scenarios finds a hand-over
+            // over observed terrain (the fallback onto a guess is never taken).
+            if p.scenario.sensing.unknown_beyond {
+                let blind: Vec<usize> = m
+                    .log
+                    .iter()
+                    .filter(|h| h.unobserved)
+                    .map(|h| h.hop)
+                    .collect();
+                assert!(
+                    blind.is_empty(),
+                    "{name}: hops over unobserved terrain: {blind:?}"
+                );
+            }
             match KNOWN_MAPPING_FAILURES.iter().find(|(n, _)| *n == name) {
                 Some((_, why)) => assert_eq!(
                     m.run.outcome.name(),
@@ -229,15 +240,78 @@ fn the_mapping_executive_sees_the_missed_hole_and_wall_in_time() {
     assert_eq!(m.run.outcome, Outcome::ReachedGoal);
     let changes: usize = m.log.iter().map(|h| h.map_changes).sum();
     assert!(changes >= 2, "the hole and the wall change the map");
-    // The network the executive ends with is the one built from scratch on its final map.
-    let scratch = hop_mapping::Network::build(
-        m.network.model.clone(),
-        &p.scenario.generation,
-        &GraphOptions::default(),
-    )
-    .unwrap();
-    assert_eq!(scratch.generated.policies, m.network.generated.policies);
-    assert_eq!(scratch.graph.edges(), m.network.graph.edges());
+}
+
+/// The mapping executive, checked after every repair against a construction from scratch.
+struct Checked {
+    executive: hop_mapping::MappingExecutive,
+    generation: hop_regions::GenerationParams,
+    repairs: usize,
+}
+
+impl hop_sim::Controller for Checked {
+    fn decide(&mut self, measured: &hop_dynamics::Apex) -> Option<hop_sim::Command> {
+        let command = self.executive.decide(measured);
+        let log = *self.executive.log().last().unwrap();
+        if log.map_changes > 0 && !log.plan_failed {
+            self.repairs += 1;
+            let repaired = self.executive.network();
+            let scratch = hop_mapping::Network::build(
+                repaired.model.clone(),
+                &self.generation,
+                &GraphOptions::default(),
+            )
+            .unwrap();
+            let hop = log.hop;
+            assert_eq!(
+                scratch.generated.sections, repaired.generated.sections,
+                "hop {hop}"
+            );
+            assert_eq!(
+                scratch.generated.policies, repaired.generated.policies,
+                "hop {hop}"
+            );
+            assert_eq!(scratch.graph.edges(), repaired.graph.edges(), "hop {hop}");
+        }
+        command
+    }
+
+    fn observe(&mut self, observation: &hop_sim::Observation) {
+        self.executive.observe(observation);
+    }
+}
+
+/// Every repair of a mapping run equals the network built from scratch on the map of that apex
+/// (sections, policies bit for bit, edges with their witnesses), on the scenarios whose map
+/// changes differ most: lower and higher ground, a missed hole and wall, unknown terrain.
+#[test]
+fn every_repair_of_a_mapping_run_equals_a_rebuild() {
+    for name in ["fig9-off-m20", "fig9-off-p30", "hidden", "fig7-horizon"] {
+        let (p, runs) = scenario(name);
+        let s = &p.scenario;
+        let mut checked = Checked {
+            executive: p.mapping_executive().unwrap(),
+            generation: s.generation.clone(),
+            repairs: 0,
+        };
+        let run = hop_sim::simulate_sensing(
+            &s.params,
+            &s.actual,
+            s.start,
+            &mut checked,
+            &s.disturbances,
+            &s.sim,
+            &s.sensing.sensor,
+        );
+        let m = runs.mapping.unwrap();
+        assert_eq!(
+            run.outcome, m.run.outcome,
+            "{name}: same run as the pipeline's"
+        );
+        let repairs = m.log.iter().filter(|h| h.map_changes > 0).count();
+        assert!(repairs > 0, "{name}: no repair to check");
+        assert_eq!(checked.repairs, repairs, "{name}");
+    }
 }
 
 /// The smallest clearance (m) between the terrain and the flights the plan makes along the ideal
