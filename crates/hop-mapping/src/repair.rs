@@ -18,19 +18,33 @@
 //! since whether generation widens it reads there (the shift range of a policy depends on the
 //! heights of the sections around it). Policies are made by the very code
 //! [`hop_regions::generate`] uses ([`GenerationParams::policy`]).
-//! Every other policy is kept (renumbered into the new table). An edge depends only on the model,
-//! its two policies and the options, and reads the terrain only in its policies' reach, so only
-//! the edges leaving or entering a regenerated policy are searched again; the edges entering a
-//! policy whose flat ground changed (and nothing else) are searched again too, since the witness's
-//! safety depth reads the flat ground. The result equals a construction from scratch on the new
-//! map, edge for edge (tested).
+//! Every other policy is kept (renumbered into the new table).
+//!
+//! An edge depends only on the model, its two policies and the options; its search reads, of the
+//! source, the goal side (goal box, liftoff range, outgoing speeds, touchdown velocities,
+//! controls), of the target the domain side (domain box, speeds, energy, minimum height,
+//! touchdown range, and the flat ground for the landing depth), and of the terrain only the
+//! flights it scores: every candidate lifts off in the source's liftoff range and touches down
+//! on the target's section, the flight between is monotone in `y`, and the clearance counts only
+//! up to [`CLEARANCE_SCALE`]. So an old edge (or the absence of one) stands when
+//! - the source's goal side is bit for bit the old one (kept, or regenerated to the same),
+//! - the target's domain side is the old one and its flat ground did not move within two
+//!   section lengths ("reground"),
+//! - no changed stretch higher than the lower of the two sections lies within
+//!   [`CLEARANCE_SCALE`] of the hull of the source's section and liftoff range and the target's
+//!   section;
+//!
+//! and every other pair is searched again ([`hop_graph::edges_between`]). The result equals a
+//! construction from scratch on the new map, edge for edge (tested).
 
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
 use hop_dynamics::{Interval, Real};
-use hop_graph::{Edge, GraphOptions, GraphStats, PreparesGraph, edges_between};
-use hop_regions::{Generated, GenerationParams, Kind, Model, Policy, Section, sections};
+use hop_graph::{Edge, GraphOptions, GraphStats, PreparesGraph, edges_between_with_stats};
+use hop_regions::{
+    CLEARANCE_SCALE, Generated, GenerationParams, Kind, Model, Policy, Section, sections,
+};
 use hop_terrain::Terrain;
 
 use crate::map::differences;
@@ -70,16 +84,104 @@ pub struct RepairStats {
     pub changed_spans: usize,
     /// Policies generated again.
     pub regenerated: usize,
-    /// Policies kept whose flat ground changed (their incoming edges are searched again).
+    /// Regenerated policies whose regions came out bit for bit as before (their edges are kept
+    /// where the terrain the pair's search reads did not change).
+    pub identical: usize,
+    /// Policies with the old regions whose flat ground changed near them (their incoming edges
+    /// are searched again).
     pub reground: usize,
-    /// Policies kept as they were.
+    /// Policies kept without regeneration (renumbered).
     pub kept: usize,
-    /// Edges found by the searches of the repair (leaving or entering a regenerated policy).
+    /// Pairs handed to the witness search.
+    pub pairs_searched: usize,
+    /// Edges found by the searches of the repair.
     pub edges_recomputed: usize,
     /// Edges copied from the old graph.
     pub edges_kept: usize,
     /// Wall-clock time of the repair.
     pub time: Duration,
+    /// Of which the witness searches.
+    pub search_time: Duration,
+}
+
+/// Widening of a pair's flights for the terrain its search reads, m: the clearance counts only up
+/// to [`CLEARANCE_SCALE`] (a piece farther from every flight cannot change the score), plus the
+/// round-off margin.
+const PAIR_MARGIN: Real = CLEARANCE_SCALE + REACH_MARGIN;
+
+/// Where the witness search of an edge leaving `p` reads the terrain, before the target's
+/// section is added: `p`'s section (the stance shifts) and its liftoff range. Every candidate the
+/// search scores lifts off in the liftoff range of `p` and touches down on the target's section
+/// (`hop_graph`'s candidates are clamped into both), and the flight between is monotone in `y`,
+/// so the pair's exact tests and flight clearances read the terrain only over the hull of the two
+/// plus the clearance scale, and only pieces higher than the lower of the two surfaces.
+/// `None` for a policy without goal (it prepares nothing).
+fn source_reads(p: &Policy) -> Option<Interval> {
+    p.goal_box()?;
+    let liftoff = p.liftoff_range()?;
+    Some(p.section().span().hull(&liftoff))
+}
+
+/// Domain boxes sorted by their lower `y` end, to find the targets whose box can meet a goal box.
+struct ByY {
+    boxes: Vec<(Real, Real, usize)>,
+    max_width: Real,
+}
+
+impl ByY {
+    /// The ids whose domain box meets `[y.lo, y.hi]` in `y`, by the boxes' lower ends.
+    fn near(&self, y: Interval) -> impl Iterator<Item = usize> + '_ {
+        let start = self
+            .boxes
+            .partition_point(|&(lo, _, _)| lo < y.lo - self.max_width);
+        let end = self.boxes.partition_point(|&(lo, _, _)| lo <= y.hi);
+        self.boxes[start..end.max(start)]
+            .iter()
+            .filter(move |&&(_, hi, _)| hi >= y.lo)
+            .map(|&(_, _, id)| id)
+    }
+}
+
+/// The domain boxes of `ids`, sorted by their lower `y` end.
+fn y_sorted_domains(policies: &[Policy], ids: &[usize]) -> ByY {
+    let mut boxes: Vec<(Real, Real, usize)> = ids
+        .iter()
+        .filter_map(|&id| {
+            let b = policies.get(id)?.domain_box()?;
+            Some((b.y.lo, b.y.hi, id))
+        })
+        .collect();
+    boxes.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
+    let max_width = boxes
+        .iter()
+        .map(|&(lo, hi, _)| hi - lo)
+        .fold(0.0, Real::max);
+    ByY { boxes, max_width }
+}
+
+/// What the search of an edge reads of its source policy besides the section's span and the
+/// terrain: the goal side (goal box, liftoff range, outgoing speeds, touchdown velocities and
+/// controls for the velocity part of `G_f`, the virtual surface).
+fn same_source(a: &Policy, b: &Policy) -> bool {
+    a.goal_box() == b.goal_box()
+        && a.liftoff_range() == b.liftoff_range()
+        && a.speed_out() == b.speed_out()
+        && a.touchdowns() == b.touchdowns()
+        && a.controls() == b.controls()
+        && a.surface_height() == b.surface_height()
+        && a.section().span() == b.section().span()
+}
+
+/// What the search of an edge reads of its target policy besides the terrain: the domain side
+/// (domain box, incoming speeds, energy range, minimum height, the virtual surface) and the
+/// section (its touchdown range; its flat ground, for the landing depth, is checked apart).
+fn same_target(a: &Policy, b: &Policy) -> bool {
+    a.domain_box() == b.domain_box()
+        && a.speed_in() == b.speed_in()
+        && a.energy() == b.energy()
+        && a.min_height() == b.min_height()
+        && a.surface_height() == b.surface_height()
+        && a.section().touchdown_range() == b.section().touchdown_range()
 }
 
 /// `(start, end, height)` as bits: a section's geometry.
@@ -149,6 +251,8 @@ pub fn repair(
     // Old id -> new id of kept policies; the new ids whose incoming or all edges are redone.
     let mut old_to_new: Vec<Option<usize>> = vec![None; old.generated.policies.len()];
     let (mut regenerated, mut reground) = (Vec::new(), Vec::new());
+    let mut identical_regenerated = 0;
+    let (mut redo_out_ids, mut redo_in_ids) = (Vec::new(), Vec::new());
     for section in &new_sections {
         let old_section = old_by_key.get(&key(section)).copied();
         let first = policies.len();
@@ -191,25 +295,74 @@ pub fn repair(
                 }
                 None => {
                     regenerated.push(new_id);
-                    policies.push(params.policy(&model, envelope, new_id, *section, kind, level));
+                    let fresh = params.policy(&model, envelope, new_id, *section, kind, level);
+                    // The old policy as it would be on this section: the searches of its edges
+                    // read, of the source, the goal side of the policy and, of the target, the
+                    // domain side (`same_source`, `same_target`); a side that came out bit for
+                    // bit as before keeps its edges but where the terrain the pair's search
+                    // reads changed (below). The old edges were searched with the old touchdown
+                    // and liftoff ranges: the range must be the same.
+                    let previous = old_section.and_then(|s| {
+                        let old_id = s.index * per_section + offset;
+                        let p = old.generated.policies.get(old_id)?;
+                        (p.section().touchdown_range() == section.touchdown_range())
+                            .then(|| (old_id, s, p.renumbered(new_id, *section)))
+                    });
+                    if let Some((old_id, old_section, p)) = previous {
+                        let (source, target) = (same_source(&p, &fresh), same_target(&p, &fresh));
+                        if source || target {
+                            old_to_new[old_id] = Some(new_id);
+                            if source && target {
+                                identical_regenerated += 1;
+                            }
+                            if target && depth_may_change(old_section, section) {
+                                reground.push(new_id);
+                            }
+                        }
+                        if !source {
+                            redo_out_ids.push(new_id);
+                        }
+                        if !target {
+                            redo_in_ids.push(new_id);
+                        }
+                    } else {
+                        redo_out_ids.push(new_id);
+                        redo_in_ids.push(new_id);
+                    }
+                    policies.push(fresh);
                 }
             }
         }
     }
     let n = policies.len();
-    let mut redo_in = vec![false; n];
+    // Policies with a new goal side: every edge leaving them is searched; with a new domain side
+    // or whose flat ground moved near them (the landing depth reads it): every edge entering.
     let mut redo_out = vec![false; n];
-    for &i in &regenerated {
-        redo_in[i] = true;
+    for &i in &redo_out_ids {
         redo_out[i] = true;
     }
-    for &i in &reground {
+    let mut redo_in = vec![false; n];
+    for &i in redo_in_ids.iter().chain(&reground) {
         redo_in[i] = true;
     }
+    // Between two policies with the same regions the edge depends on the terrain only through
+    // the searched flights (`pair_reads`): copied unless a change lies there.
+    let reads: Vec<Option<Interval>> = policies.iter().map(source_reads).collect();
+    let touched = |i: usize, j: usize| {
+        let (Some(r), Some(q)) = (reads[i], policies.get(j)) else {
+            return false;
+        };
+        let low = policies[i].section().height.min(q.section().height);
+        let span = r.hull(&q.section().span());
+        let (lo, hi) = (span.lo - PAIR_MARGIN, span.hi + PAIR_MARGIN);
+        changed
+            .iter()
+            .any(|(c, high)| *high > low && c.lo <= hi && c.hi >= lo)
+    };
     let mut edges: Vec<Edge> = Vec::with_capacity(old.graph.edges().len());
     for e in old.graph.edges() {
         if let (Some(Some(from)), Some(Some(to))) = (old_to_new.get(e.from), old_to_new.get(e.to)) {
-            if !redo_out[*from] && !redo_in[*to] {
+            if !redo_out[*from] && !redo_in[*to] && !touched(*from, *to) {
                 edges.push(Edge {
                     from: *from,
                     to: *to,
@@ -219,13 +372,50 @@ pub fn repair(
         }
     }
     let edges_kept = edges.len();
+    // The pairs to search. From a policy with new regions: every target. From the others: every
+    // target whose incoming edges are redone, in one search over the sources whose goal box can
+    // meet such a target's domain box; a source with touched pairs besides searches those and
+    // its redone targets on its own (once, so that its goal grid is made once).
     let all: Vec<usize> = (0..n).collect();
-    let others: Vec<usize> = (0..n).filter(|&i| !redo_out[i]).collect();
-    let targets: Vec<usize> = (0..n).filter(|&i| redo_in[i]).collect();
-    let mut fresh = edges_between(&model, &policies, &regenerated, &all, options);
-    fresh.extend(edges_between(&model, &policies, &others, &targets, options));
-    let edges_recomputed = fresh.len();
-    edges.extend(fresh);
+    let fresh: Vec<usize> = (0..n).filter(|&i| redo_out[i]).collect();
+    let redo_targets: Vec<usize> = (0..n).filter(|&j| redo_in[j]).collect();
+    let by_y = y_sorted_domains(&policies, &all);
+    let redo_by_y = y_sorted_domains(&policies, &redo_targets);
+    let mut into: Vec<usize> = Vec::new();
+    let mut alone: Vec<(usize, Vec<usize>)> = Vec::new();
+    for i in (0..n).filter(|&i| !redo_out[i]) {
+        let Some(goal) = policies[i].goal_box() else {
+            continue;
+        };
+        let extra = by_y.near(goal.y).any(|j| !redo_in[j] && touched(i, j));
+        if extra {
+            let targets = by_y
+                .near(goal.y)
+                .filter(|&j| redo_in[j] || touched(i, j))
+                .collect();
+            alone.push((i, targets));
+        } else if redo_by_y.near(goal.y).next().is_some() {
+            into.push(i);
+        }
+    }
+    let search_started = Instant::now();
+    let (mut fresh_edges, a) = edges_between_with_stats(&model, &policies, &fresh, &all, options);
+    let (e, b) = edges_between_with_stats(&model, &policies, &into, &redo_targets, options);
+    fresh_edges.extend(e);
+    let mut searched = a.searched + b.searched;
+    let single = GraphOptions {
+        threads: None,
+        ..*options
+    };
+    for (i, targets) in &alone {
+        let (e, st) = edges_between_with_stats(&model, &policies, &[*i], targets, &single);
+        searched += st.searched;
+        fresh_edges.extend(e);
+    }
+    let pairs_searched = searched;
+    let search_time = search_started.elapsed();
+    let edges_recomputed = fresh_edges.len();
+    edges.extend(fresh_edges);
     let stats = GraphStats {
         pairs: n * n,
         ..GraphStats::default()
@@ -243,11 +433,14 @@ pub fn repair(
     let stats = RepairStats {
         changed_spans: changed.len(),
         regenerated: regenerated.len(),
+        identical: identical_regenerated,
         reground: reground.len(),
-        kept: n - regenerated.len() - reground.len(),
+        kept: n - regenerated.len(),
+        pairs_searched,
         edges_recomputed,
         edges_kept,
         time: started.elapsed(),
+        search_time,
     };
     Ok((repaired, stats))
 }

@@ -34,6 +34,30 @@ fn assert_same(name: &str, repaired: &Network, scratch: &Network) {
         assert_eq!(p, q, "{name}: policy {}", q.name());
     }
     let (a, b) = (repaired.graph.edges(), scratch.graph.edges());
+    if std::env::var("DEBUG_REPAIR").is_ok() {
+        let names = |e: &Edge| {
+            format!(
+                "{} -> {}",
+                scratch.generated.policies[e.from].name(),
+                scratch.generated.policies[e.to].name()
+            )
+        };
+        for e in b
+            .iter()
+            .filter(|e| !a.iter().any(|f| bits(f) == bits(e)))
+            .take(8)
+        {
+            let old = a.iter().find(|f| f.from == e.from && f.to == e.to);
+            println!("missing {} {e:?}\n   repaired has {old:?}", names(e));
+        }
+        for e in a
+            .iter()
+            .filter(|e| !b.iter().any(|f| bits(f) == bits(e)))
+            .take(8)
+        {
+            println!("extra {} {e:?}", names(e));
+        }
+    }
     let missing = b
         .iter()
         .filter(|e| !a.iter().any(|f| bits(f) == bits(e)))

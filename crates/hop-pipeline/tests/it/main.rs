@@ -230,7 +230,7 @@ fn slip_scenarios_reach_the_goal_and_disturbed_open_loop_crashes() {
 
 #[test]
 fn the_mapping_executive_sees_the_missed_hole_and_wall_in_time() {
-    let (p, runs) = scenario("hidden");
+    let (_, runs) = scenario("hidden");
     assert!(
         matches!(runs.reactive.outcome, Outcome::Crashed { .. }),
         "{:?}",
