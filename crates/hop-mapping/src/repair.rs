@@ -345,8 +345,80 @@ pub fn repair(
     for &i in redo_in_ids.iter().chain(&reground) {
         redo_in[i] = true;
     }
-    // Between two policies with the same regions the edge depends on the terrain only through
-    // the searched flights (`pair_reads`): copied unless a change lies there.
+    let fresh: Vec<usize> = (0..n).filter(|&i| redo_out[i]).collect();
+    let search_started = Instant::now();
+    // When most sources have a new goal side (a map mostly guessed wrong), the searches are a
+    // construction from scratch: build it so (same edges, by the invariant above), in parallel.
+    let (graph, edges_kept, edges_recomputed, pairs_searched) = if 2 * fresh.len() >= n {
+        let graph = hop_graph::build(&model, &policies, options, &|| {});
+        let (found, searched) = (graph.edges().len(), graph.stats().searched);
+        (graph, 0, found, searched)
+    } else {
+        let (edges, kept, found, searched) = splice(
+            old,
+            &model,
+            &policies,
+            &old_to_new,
+            &redo_out,
+            &redo_in,
+            &changed,
+            options,
+        );
+        let stats = GraphStats {
+            pairs: n * n,
+            ..GraphStats::default()
+        };
+        (
+            PreparesGraph::from_edges(n, edges, stats),
+            kept,
+            found,
+            searched,
+        )
+    };
+    let search_time = search_started.elapsed();
+    let repaired = Network {
+        model,
+        generated: Generated {
+            sections: new_sections,
+            policies,
+            skipped,
+        },
+        graph,
+    };
+    let stats = RepairStats {
+        changed_spans: changed.len(),
+        regenerated: regenerated.len(),
+        identical: identical_regenerated,
+        reground: reground.len(),
+        kept: n - regenerated.len(),
+        pairs_searched,
+        edges_recomputed,
+        edges_kept,
+        time: started.elapsed(),
+        search_time,
+    };
+    Ok((repaired, stats))
+}
+
+/// The repaired edges when most sources keep their goal side: the old edges that stand (see the
+/// module docs), and the searches of the other pairs. Returns the edges, how many were kept, how
+/// many found, and the pairs searched.
+#[allow(clippy::too_many_arguments)]
+fn splice(
+    old: &Network,
+    model: &Model,
+    policies: &[Policy],
+    old_to_new: &[Option<usize>],
+    redo_out: &[bool],
+    redo_in: &[bool],
+    changed: &[(Interval, Real)],
+    options: &GraphOptions,
+) -> (Vec<Edge>, usize, usize, usize) {
+    let n = policies.len();
+    // Between a source with its old goal side and a target with its old domain side the edge
+    // depends on the terrain only through the searched flights (`source_reads` and the target's
+    // section, widened by the clearance scale): copied unless a change higher than the lower
+    // section lies there.
     let reads: Vec<Option<Interval>> = policies.iter().map(source_reads).collect();
     let touched = |i: usize, j: usize| {
         let (Some(r), Some(q)) = (reads[i], policies.get(j)) else {
@@ -379,8 +451,8 @@ pub fn repair(
     let all: Vec<usize> = (0..n).collect();
     let fresh: Vec<usize> = (0..n).filter(|&i| redo_out[i]).collect();
     let redo_targets: Vec<usize> = (0..n).filter(|&j| redo_in[j]).collect();
-    let by_y = y_sorted_domains(&policies, &all);
-    let redo_by_y = y_sorted_domains(&policies, &redo_targets);
+    let by_y = y_sorted_domains(policies, &all);
+    let redo_by_y = y_sorted_domains(policies, &redo_targets);
     let mut into: Vec<usize> = Vec::new();
     let mut alone: Vec<(usize, Vec<usize>)> = Vec::new();
     for i in (0..n).filter(|&i| !redo_out[i]) {
@@ -398,9 +470,8 @@ pub fn repair(
             into.push(i);
         }
     }
-    let search_started = Instant::now();
-    let (mut fresh_edges, a) = edges_between_with_stats(&model, &policies, &fresh, &all, options);
-    let (e, b) = edges_between_with_stats(&model, &policies, &into, &redo_targets, options);
+    let (mut fresh_edges, a) = edges_between_with_stats(model, policies, &fresh, &all, options);
+    let (e, b) = edges_between_with_stats(model, policies, &into, &redo_targets, options);
     fresh_edges.extend(e);
     let mut searched = a.searched + b.searched;
     let single = GraphOptions {
@@ -408,39 +479,11 @@ pub fn repair(
         ..*options
     };
     for (i, targets) in &alone {
-        let (e, st) = edges_between_with_stats(&model, &policies, &[*i], targets, &single);
+        let (e, st) = edges_between_with_stats(model, policies, &[*i], targets, &single);
         searched += st.searched;
         fresh_edges.extend(e);
     }
-    let pairs_searched = searched;
-    let search_time = search_started.elapsed();
-    let edges_recomputed = fresh_edges.len();
+    let found = fresh_edges.len();
     edges.extend(fresh_edges);
-    let stats = GraphStats {
-        pairs: n * n,
-        ..GraphStats::default()
-    };
-    let graph = PreparesGraph::from_edges(n, edges, stats);
-    let repaired = Network {
-        model,
-        generated: Generated {
-            sections: new_sections,
-            policies,
-            skipped,
-        },
-        graph,
-    };
-    let stats = RepairStats {
-        changed_spans: changed.len(),
-        regenerated: regenerated.len(),
-        identical: identical_regenerated,
-        reground: reground.len(),
-        kept: n - regenerated.len(),
-        pairs_searched,
-        edges_recomputed,
-        edges_kept,
-        time: started.elapsed(),
-        search_time,
-    };
-    Ok((repaired, stats))
+    (edges, edges_kept, found, searched)
 }
