@@ -34,7 +34,8 @@ fn assert_same(name: &str, repaired: &Network, scratch: &Network) {
         assert_eq!(p, q, "{name}: policy {}", q.name());
     }
     let (a, b) = (repaired.graph.edges(), scratch.graph.edges());
-    if std::env::var("DEBUG_REPAIR").is_ok() {
+    // On a mismatch, name the first differing edges (the repaired one beside the scratch one).
+    if a.len() != b.len() || a.iter().zip(b).any(|(e, f)| bits(e) != bits(f)) {
         let names = |e: &Edge| {
             format!(
                 "{} -> {}",
