@@ -1,30 +1,69 @@
-//! Builds the prepares graph of the paper terrain once and prints the counts and the time
-//! (a target for `valgrind --tool=callgrind`): `cargo run --release -p hop-graph --example
-//! profile_graph [-- reference] [threads]`.
+//! Generates the policies of the paper terrain, builds their prepares graph once and prints the
+//! counts and the times (a target for `valgrind --tool=callgrind`): `cargo run --release -p
+//! hop-graph --example profile_graph [-- reference] [paper] [generate] [threads]`.
+//!
+//! - `paper`: the paper's envelope (apex heights `[0.2, 3]`, the four energy levels of
+//!   `scenarios/long-100m.ron`): 960 policies; without it the default envelope, 1440.
+//! - `generate`: only generate the policies (profile `hop_regions::generate`).
+//! - `reference`: the exhaustive reference construction instead of the fast one.
 
 use std::time::Instant;
 
-use hop_dynamics::Params;
+use hop_dynamics::{Interval, Params};
 use hop_graph::{GraphOptions, build, build_reference};
 use hop_regions::{GenerationParams, Model, generate};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let reference = args.iter().any(|a| a == "reference");
+    let has = |name: &str| args.iter().any(|a| a == name);
     let threads = args
         .iter()
         .find_map(|a| a.parse::<usize>().ok())
         .unwrap_or(1);
     let model = Model::new(Params::default(), &hop_fixtures::paper_terrain());
-    let policies = generate(&model, &GenerationParams::default())
-        .expect("generation")
-        .policies;
+    let params = if has("paper") {
+        GenerationParams {
+            apex_height: Interval::new(0.2, 3.0),
+            energy_levels: vec![
+                Interval::new(0.2, 0.7),
+                Interval::new(0.5, 1.3),
+                Interval::new(1.0, 2.2),
+                Interval::new(1.8, 3.0),
+            ],
+            ..GenerationParams::default()
+        }
+    } else {
+        GenerationParams::default()
+    };
+    let t = Instant::now();
+    let policies = generate(&model, &params).expect("generation").policies;
+    let generated = t.elapsed().as_secs_f64();
+    // A checksum of the policies' boxes and exactness flags.
+    let policy_checksum = policies.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, p| {
+        let mut words = vec![p.id() as u64, u64::from(p.goal_is_exact())];
+        for b in [p.domain_box(), p.goal_box()].into_iter().flatten() {
+            for i in [b.y, b.z, b.yd] {
+                words.extend([i.lo.to_bits(), i.hi.to_bits()]);
+            }
+        }
+        words
+            .iter()
+            .fold(h, |h, &x| (h ^ x).wrapping_mul(0x0100_0000_01b3))
+    });
+    println!(
+        "{} policies generated in {:.1} ms (policy checksum {policy_checksum:016x})",
+        policies.len(),
+        generated * 1e3
+    );
+    if has("generate") {
+        return;
+    }
     let options = GraphOptions {
         threads: Some(threads),
         ..Default::default()
     };
     let t = Instant::now();
-    let graph = if reference {
+    let graph = if has("reference") {
         build_reference(&model, &policies, &options, &|| {})
     } else {
         build(&model, &policies, &options, &|| {})

@@ -393,30 +393,39 @@ fn candidate(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Op
 /// If the score changes, `depth_bound` must stay an upper bound of it (the fast search prunes
 /// with that bound; the test against the reference catches a bound that is not one).
 pub fn try_node(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Option<Witness> {
-    try_node_with(model, from, to, yd, z, &mut |x| {
-        from.goal_contains(model, x)
-    })
+    let x = candidate(model, from, to, yd, z)?;
+    (to.domain_contains(model, &x) && from.goal_contains(model, &x))
+        .then(|| Witness {
+            state: x,
+            depth: hop_regions::handover_safety(model, from, to, &x),
+        })
+        .filter(|w| w.depth > 0.0)
 }
 
-/// [`try_node`] with the test `x in G_f(from)` given: `goal` must answer exactly
-/// `from.goal_contains(model, x)` (the fast search passes one that remembers the velocity part
-/// per node, [`GoalGrid::goal_contains_at`]).
+/// [`try_node`] with the test `x in G_f(from)` given, for the candidates that can be at least
+/// `floor` deep: `goal` must answer exactly `from.goal_contains(model, x)` (the fast search passes
+/// one that remembers the velocity part per node, [`GoalGrid::goal_contains_at`]). Returns what
+/// [`try_node`] returns when that is a witness at least `floor` deep, `None` otherwise (the
+/// searches pass the depth a node must reach to count; `Real::NEG_INFINITY` gives [`try_node`]).
 fn try_node_with(
     model: &Model,
     from: &Policy,
     to: &Policy,
     yd: Real,
     z: Real,
+    floor: Real,
     goal: &mut dyn FnMut(&Apex) -> bool,
 ) -> Option<Witness> {
     let x = candidate(model, from, to, yd, z)?;
     // A witness on the boundary of D(to) (depth 0, e.g. the slice yd* = 0 where a forward goal
     // set meets a backward domain) has no volume around it: no safe hand-over, no edge.
-    (to.domain_contains(model, &x) && goal(&x))
-        .then(|| Witness {
-            state: x,
-            depth: hop_regions::handover_safety(model, from, to, &x),
-        })
+    if !(to.domain_contains(model, &x) && goal(&x)) {
+        return None;
+    }
+    // Both arcs are free (the two tests checked them): the safety skips them, and its clearance
+    // stops where it cannot matter; the value is `handover_safety`'s bit for bit.
+    hop_regions::handover_safety_at_least(model, from, to, &x, floor)
+        .map(|depth| Witness { state: x, depth })
         .filter(|w| w.depth > 0.0)
 }
 
@@ -670,7 +679,9 @@ pub fn witness(
             work.exact_tests += 1;
             let (a, c) = (rect.a0, rect.c0);
             let mut goal = |x: &Apex| grid.goal_contains_at(model, from, a, c, x);
-            if let Some(w) = try_node_with(model, from, to, yd, z, &mut goal) {
+            // A node below the best's depth cannot beat it (`beats`).
+            let floor = best.map_or(Real::NEG_INFINITY, |(b, _)| b.depth);
+            if let Some(w) = try_node_with(model, from, to, yd, z, floor, &mut goal) {
                 let index = a * grid.n + c;
                 if beats(&w, index, &best) {
                     best = Some((w, index));
@@ -763,7 +774,10 @@ pub fn witness(
             break;
         }
         work.exact_tests += 1;
-        if let Some(w) = try_node(model, from, to, yd, z) {
+        // Only a point deeper than `found` and beating `top` counts.
+        let floor = top.map_or(found.depth, |(t, _)| t.depth.max(found.depth));
+        let mut goal = |x: &Apex| from.goal_contains(model, x);
+        if let Some(w) = try_node_with(model, from, to, yd, z, floor, &mut goal) {
             if w.depth > found.depth && beats(&w, index, &top) {
                 top = Some((w, index));
             }

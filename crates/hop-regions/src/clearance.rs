@@ -67,6 +67,14 @@ pub fn arc_clearance(model: &Model, y: Real, z: Real, yd: Real, z_end: Real) -> 
     if !model.surface().arc_is_free(y, z, yd, z_end, g) {
         return 0.0;
     }
+    free_arc_clearance(model, y, z, yd, z_end, Real::INFINITY)
+}
+
+/// [`arc_clearance`] of an arc known to be free (`Terrain::arc_is_free`), capped: `min(c, cap)`
+/// for `c` the arc's clearance, bit for bit (pieces at least `cap` away are not visited; a piece
+/// skipped has a computed distance at least the best so far, so the minimum is the same).
+fn free_arc_clearance(model: &Model, y: Real, z: Real, yd: Real, z_end: Real, cap: Real) -> Real {
+    let g = model.gravity();
     let t_end = (2.0 * (z - z_end) / g).sqrt();
     let at = |t: Real| (y + yd * t, z - 0.5 * g * t * t);
     let (end_y, end_z) = at(t_end);
@@ -76,7 +84,7 @@ pub fn arc_clearance(model: &Model, y: Real, z: Real, yd: Real, z_end: Real) -> 
     // cannot come closer). `O(pieces near the arc)`, and the same minimum as over all pieces.
     let pieces = model.surface().pieces();
     let first = pieces.partition_point(|p| p.end < span_lo);
-    let mut best = Real::INFINITY;
+    let mut best = cap;
     let visit = |piece: &hop_terrain::Piece, best: &mut Real| {
         let h = piece.height;
         let (s, e) = (piece.start, piece.end);
@@ -154,6 +162,50 @@ pub fn handover_safety(model: &Model, from: &Policy, to: &Policy, x: &Apex) -> R
     to.safety_depth(model, x).min(room)
 }
 
+/// [`handover_safety`] of a point known to pass `to.domain_contains` and `from.goal_contains`
+/// (so both of its arcs are free), when it is at least `floor`: `Some` of exactly
+/// `handover_safety(model, from, to, x)` when that is `>= floor`, `None` when it is below.
+///
+/// Cheaper: the arcs are not checked again, no clearance is computed when `to`'s safety depth
+/// is already below `floor`, and each clearance is capped where it stops mattering (the room
+/// term `0.5 min(1, c / CLEARANCE_SCALE)` at the cap is at least the safety depth, so a farther
+/// piece cannot change the minimum).
+pub fn handover_safety_at_least(
+    model: &Model,
+    from: &Policy,
+    to: &Policy,
+    x: &Apex,
+    floor: Real,
+) -> Option<Real> {
+    let safety = to.safety_depth(model, x);
+    if safety < floor {
+        return None;
+    }
+    let room = |c: Real| 0.5 * (c / CLEARANCE_SCALE).min(1.0);
+    if !(x.y.is_finite() && x.z.is_finite() && x.yd.is_finite()) {
+        return (safety.min(0.0) >= floor).then_some(safety.min(0.0));
+    }
+    // The smallest clearance whose room is at least the safety depth (checked in floating point).
+    let mut cap = (2.0 * CLEARANCE_SCALE * safety).min(CLEARANCE_SCALE) * (1.0 + 1e-12);
+    if !(cap.is_finite() && room(cap) >= safety) {
+        cap = Real::INFINITY;
+    }
+    let arc = |yd: Real, z_end: Real, cap: Real| {
+        if x.z >= z_end && z_end.is_finite() {
+            free_arc_clearance(model, x.y, x.z, yd, z_end, cap)
+        } else {
+            0.0
+        }
+    };
+    let ascent = arc(-x.yd, from.surface_height(), cap);
+    if room(ascent) < floor {
+        return None;
+    }
+    let clearance = ascent.min(arc(x.yd, to.surface_height(), cap.min(ascent)));
+    let depth = safety.min(room(clearance));
+    (depth >= floor).then_some(depth)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -225,5 +277,50 @@ mod tests {
             compared += 1;
         }
         assert!(compared > 1000);
+    }
+
+    /// The fast hand-over safety answers exactly `handover_safety` (bit for bit) at every floor
+    /// at or below it, and `None` above it, on points of `G_f(i) ∩ D(j)` of the paper terrain.
+    #[test]
+    fn handover_safety_at_least_is_handover_safety_bit_for_bit() {
+        use crate::{GenerationParams, generate};
+        use rand::{Rng, SeedableRng};
+        let model = Model::new(
+            hop_dynamics::Params::default(),
+            &hop_fixtures::paper_terrain(),
+        );
+        let policies = generate(&model, &GenerationParams::default())
+            .unwrap()
+            .policies;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let (mut compared, mut capped) = (0, 0);
+        for from in policies.iter().step_by(7) {
+            for _ in 0..3 {
+                let Some(x) = from.sample_goal(&model, &mut rng, 200) else {
+                    continue;
+                };
+                for to in policies.iter().filter(|p| p.domain_contains(&model, &x)) {
+                    let exact = handover_safety(&model, from, to, &x);
+                    let fast = handover_safety_at_least(&model, from, to, &x, Real::NEG_INFINITY);
+                    assert_eq!(fast.map(Real::to_bits), Some(exact.to_bits()), "{x:?}");
+                    capped += usize::from(exact == to.safety_depth(&model, &x));
+                    for floor in [
+                        exact,
+                        exact - 1e-3,
+                        exact + 1e-12,
+                        rng.random_range(0.0..0.5),
+                    ] {
+                        let fast = handover_safety_at_least(&model, from, to, &x, floor);
+                        let want = (exact >= floor).then_some(exact.to_bits());
+                        assert_eq!(fast.map(Real::to_bits), want, "{x:?} floor {floor}");
+                    }
+                    compared += 1;
+                }
+            }
+        }
+        assert!(
+            compared > 100 && capped > 10,
+            "{compared} compared, {capped} capped"
+        );
     }
 }

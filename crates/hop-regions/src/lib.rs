@@ -31,7 +31,7 @@ mod policy;
 mod touchdown_set;
 
 pub use aabb::Aabb;
-pub use clearance::{CLEARANCE_SCALE, arc_clearance, handover_safety};
+pub use clearance::{CLEARANCE_SCALE, arc_clearance, handover_safety, handover_safety_at_least};
 pub use coverage::{CoverageGrid, GlobalDomain, SpeedCoverage, safe_landing_coverage};
 pub use error::{Error, Result};
 pub use generate::{Generated, MAX_POLICIES, Skipped, generate, sections};

@@ -671,6 +671,28 @@ impl Policy {
             return false;
         };
         let g = model.gravity();
+        // Every descent of the grid below lies over `[end - P / g, end]` (forward) or
+        // `[start, start - p / g]` (backward), `P` and `p` the extremes of `vy w` over `S`: when no
+        // piece of the surface near those stretches (a margin far above round-off) is higher than
+        // the policy's surface, every arc of the grid is free and the scan would find none cut.
+        let products = [vy.lo * w.lo, vy.lo * w.hi, vy.hi * w.lo, vy.hi * w.hi];
+        let (p_lo, p_hi) = min_max(&products);
+        let margin = 1e-6;
+        let surface = model.surface();
+        let mut blocked = false;
+        if vy.hi > 0.0 {
+            let lo = self.section.end - p_hi.max(0.0) / g - margin;
+            blocked |= surface.max_height_between(lo, self.section.end + margin, true, true)
+                > self.surface_height;
+        }
+        if vy.lo < 0.0 {
+            let hi = self.section.start - p_lo.min(0.0) / g + margin;
+            blocked |= surface.max_height_between(self.section.start - margin, hi, true, true)
+                > self.surface_height;
+        }
+        if !blocked {
+            return false;
+        }
         const N: usize = 48;
         for i in 0..=N {
             for j in 0..=N {
