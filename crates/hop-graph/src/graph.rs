@@ -4,7 +4,9 @@ use hop_dynamics::{Apex, Real};
 use hop_regions::{Model, Policy};
 use petgraph::graph::DiGraph;
 
-use crate::search::{GoalGrid, PairWork, SearchGrid, Witness, witness, witness_reference};
+use crate::search::{
+    GoalGrid, PairWork, Scratch, SearchGrid, Witness, witness_reference, witness_with,
+};
 
 /// An edge `from -> to`: `from` can prepare `to`, `G_f(from) ∩ D(to) ≠ ∅`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -219,6 +221,7 @@ pub(crate) fn edges_from(
         return (out, stats);
     };
     let mut shared: Vec<(DomainKey, Option<Witness>)> = Vec::new();
+    let mut scratch = Scratch::default();
     // Domain boxes sorted by their lower y end: only those near the goal box can overlap it.
     let near = by_y.near(goal_box.y.lo, goal_box.y.hi);
     for &(_, hi, to) in near {
@@ -247,7 +250,15 @@ pub(crate) fn edges_from(
                     continue;
                 }
                 let mut work = PairWork::default();
-                let w = witness(model, from, target, &grid, &options.grid, &mut work);
+                let w = witness_with(
+                    model,
+                    from,
+                    target,
+                    &grid,
+                    &options.grid,
+                    &mut work,
+                    &mut scratch,
+                );
                 stats.exact_tests += work.exact_tests;
                 stats.bounded += work.bounded;
                 if work.rejected_closed_form {

@@ -127,6 +127,19 @@ impl Rect {
     }
 }
 
+/// A node's velocity part of `G_f` not known yet (possibly feasible).
+const UNKNOWN: u8 = 0;
+/// A node whose liftoff velocity is infeasible.
+const NO: u8 = 1;
+/// A node whose liftoff velocity is feasible.
+const YES: u8 = 2;
+
+/// [`YES`] or [`NO`].
+#[inline]
+fn known(inside: bool) -> u8 {
+    if inside { YES } else { NO }
+}
+
 /// The `(yd*, z*)` grid over a policy's goal box and which of its nodes have a feasible liftoff
 /// velocity (`Policy::goal_velocity_contains`).
 #[derive(Debug, Clone, PartialEq)]
@@ -141,8 +154,10 @@ pub struct GoalGrid {
     prefix: Vec<u32>,
     /// The travel times `T(z*)` of the grid's rows, per target surface height (its bits).
     times: RefCell<Vec<(u64, Rc<[Real]>)>>,
-    /// `Policy::goal_velocity_contains` of each node once computed (0 not yet, 1 no, 2 yes): it
-    /// depends on the node only, and the searches towards every target score the same nodes.
+    /// `Policy::goal_velocity_contains` of each node once known ([`UNKNOWN`], [`NO`], [`YES`]):
+    /// it depends on the node only, and the searches towards every target score the same nodes.
+    /// The certification fills it where it decides (an exact single node, or a cell whose margin
+    /// exceeds its radius by far more than round-off); the rest is computed when first scored.
     velocity: RefCell<Vec<u8>>,
 }
 
@@ -174,9 +189,9 @@ impl GoalGrid {
                 .collect(),
             prefix: Vec::new(),
             times: RefCell::new(Vec::new()),
-            velocity: RefCell::new(vec![0; n * n]),
+            velocity: RefCell::new(Vec::new()),
         };
-        let mut marks = vec![false; n * n];
+        let mut marks = vec![UNKNOWN; n * n];
         let all = Rect {
             a0: 0,
             a1: n,
@@ -188,7 +203,7 @@ impl GoalGrid {
         } else {
             for a in 0..n {
                 for c in 0..n {
-                    marks[a * n + c] = grid.exact_mark(model, policy, a, c);
+                    marks[a * n + c] = known(grid.exact_mark(model, policy, a, c));
                 }
             }
         }
@@ -200,11 +215,12 @@ impl GoalGrid {
             let above = &done[a * w + 1..(a + 1) * w];
             let mut running = 0u32;
             for ((out, &up), &mark) in rest[1..w].iter_mut().zip(above).zip(row) {
-                running += u32::from(mark);
+                running += u32::from(mark != NO);
                 *out = up + running;
             }
         }
         grid.prefix = prefix;
+        grid.velocity = RefCell::new(marks);
         Some(grid)
     }
 
@@ -213,13 +229,17 @@ impl GoalGrid {
         policy.goal_velocity_contains(model, yd, z)
     }
 
-    /// Marks the nodes of `rect`: whole cells decided by the Lipschitz margin; a cell of at most
-    /// `LEAF x LEAF` nodes that the margin does not decide is marked whole as possibly feasible
-    /// (the exact test of every node scored comes later, in [`try_node`]).
-    fn certify(&self, model: &Model, policy: &Policy, rect: Rect, marks: &mut [bool]) {
+    /// Marks the nodes of `rect` ([`NO`], [`YES`] or [`UNKNOWN`], possibly feasible): whole cells
+    /// decided by the Lipschitz margin; a cell of at most `LEAF x LEAF` nodes that the margin does
+    /// not decide is left [`UNKNOWN`] (the exact test of every node scored comes later, in
+    /// [`try_node`]). A cell is decided feasible only when its margin exceeds its half diagonal by
+    /// `SLACK` (1e-9, a million times the round-off of the margin and of
+    /// `Policy::goal_velocity_contains`), so the exact test answers yes at each of its nodes.
+    fn certify(&self, model: &Model, policy: &Policy, rect: Rect, marks: &mut [u8]) {
         const LEAF: usize = 4;
         if rect.is_node() {
-            marks[rect.a0 * self.n + rect.c0] = self.exact_mark(model, policy, rect.a0, rect.c0);
+            marks[rect.a0 * self.n + rect.c0] =
+                known(self.exact_mark(model, policy, rect.a0, rect.c0));
             return;
         }
         let (yd, z) = self.hull(rect);
@@ -245,7 +265,11 @@ impl GoalGrid {
             None
         };
         let small = rect.a1 - rect.a0 <= LEAF && rect.c1 - rect.c0 <= LEAF;
-        match decided.or(small.then_some(true)) {
+        let mark = match decided {
+            Some(inside) => Some(known(inside)),
+            None => small.then_some(UNKNOWN),
+        };
+        match mark {
             Some(mark) => {
                 for a in rect.a0..rect.a1 {
                     marks[a * self.n + rect.c0..a * self.n + rect.c1].fill(mark);
@@ -273,12 +297,12 @@ impl GoalGrid {
         let index = a * self.n + c;
         let known = self.velocity.borrow().get(index).copied();
         let velocity = match known {
-            Some(2) => true,
-            Some(1) => false,
+            Some(YES) => true,
+            Some(NO) => false,
             _ => {
                 let inside = policy.goal_velocity_contains(model, x.yd, x.z);
                 if let Some(v) = self.velocity.borrow_mut().get_mut(index) {
-                    *v = 1 + u8::from(inside);
+                    *v = self::known(inside);
                 }
                 inside
             }
@@ -626,6 +650,8 @@ fn depth_bound(
 struct Pending {
     bound: Real,
     rect: Rect,
+    /// Every node of `rect` is marked (its halves need no count).
+    full: bool,
 }
 
 /// `(w, index)` beats `best`: deeper, or as deep and earlier in index order.
@@ -643,6 +669,34 @@ pub fn witness(
     options: &SearchGrid,
     work: &mut PairWork,
 ) -> Option<Witness> {
+    witness_with(
+        model,
+        from,
+        to,
+        grid,
+        options,
+        work,
+        &mut Scratch::default(),
+    )
+}
+
+/// The buffers of the fast search, reused from pair to pair (no allocation per pair).
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    stack: Vec<Pending>,
+    candidates: Vec<(Real, usize, Real, Real)>,
+}
+
+/// [`witness`] with its buffers given.
+pub(crate) fn witness_with(
+    model: &Model,
+    from: &Policy,
+    to: &Policy,
+    grid: &GoalGrid,
+    options: &SearchGrid,
+    work: &mut PairWork,
+    scratch: &mut Scratch,
+) -> Option<Witness> {
     let Some(domain_box) = to.domain_box() else {
         work.rejected_closed_form = true;
         return None;
@@ -654,8 +708,8 @@ pub fn witness(
         let rect = Rect { a0, a1, c0, c1 };
         work.bounded += 1;
         let times = grid.travel_times(&bounds);
-        let bound = rect_bound(grid, &bounds, &times, rect)?;
-        Some((bounds, times, Pending { bound, rect }))
+        let (bound, full) = rect_bound_full(grid, &bounds, &times, rect, false)?;
+        Some((bounds, times, Pending { bound, rect, full }))
     })();
     let Some((bounds, times, top)) = top else {
         work.rejected_closed_form = true;
@@ -663,10 +717,11 @@ pub fn witness(
     };
     // Depth first, the more promising half first; a rectangle is dropped when its bound is
     // within the tolerance of the best node found so far.
-    let mut stack = Vec::with_capacity(64);
+    let stack = &mut scratch.stack;
+    stack.clear();
     stack.push(top);
     let mut best: Option<(Witness, usize)> = None;
-    while let Some(Pending { bound, rect }) = stack.pop() {
+    while let Some(Pending { bound, rect, full }) = stack.pop() {
         if best.is_some_and(|(b, _)| bound <= b.depth + DEPTH_TOLERANCE) {
             continue;
         }
@@ -689,10 +744,15 @@ pub fn witness(
             }
             continue;
         }
-        let [first, second] = rect.split().map(|half| {
-            work.bounded += 1;
-            rect_bound(grid, &bounds, &times, half).map(|bound| Pending { bound, rect: half })
-        });
+        let [h0, h1] = rect.split();
+        work.bounded += 2;
+        let pending = |half: Rect, (bound, full): (Real, bool)| Pending {
+            bound,
+            rect: half,
+            full,
+        };
+        let first = rect_bound_full(grid, &bounds, &times, h0, full).map(|b| pending(h0, b));
+        let second = rect_bound_full(grid, &bounds, &times, h1, full).map(|b| pending(h1, b));
         match (first, second) {
             (Some(x), Some(y)) if x.bound > y.bound => {
                 stack.push(y);
@@ -731,7 +791,8 @@ pub fn witness(
         &[]
     };
     let promising = |bound: Option<Real>| bound.filter(|&b| b > found.depth + DEPTH_TOLERANCE);
-    let mut candidates: Vec<(Real, usize, Real, Real)> = Vec::with_capacity(m * m);
+    let candidates = &mut scratch.candidates;
+    candidates.clear();
     let mut column = usize::MAX;
     let mut column_alive = true;
     for (index, (yd, z)) in refinement(grid, &found, options).enumerate() {
@@ -769,7 +830,7 @@ pub fn witness(
     }
     candidates.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     let mut top: Option<(Witness, usize)> = None;
-    for (bound, index, yd, z) in candidates {
+    for &(bound, index, yd, z) in candidates.iter() {
         if top.is_some_and(|(t, _)| bound <= t.depth + DEPTH_TOLERANCE) {
             break;
         }
@@ -787,13 +848,27 @@ pub fn witness(
 }
 
 /// The bound of a rectangle, `None` when it holds no velocity-feasible node or the closed forms
-/// exclude it.
-fn rect_bound(grid: &GoalGrid, bounds: &Bounds, times: &[Real], rect: Rect) -> Option<Real> {
-    if grid.count(rect) == 0 {
-        return None;
-    }
+/// exclude it, and whether every node of `rect` is marked (`full` says so already: a half of a
+/// full rectangle is full, no count needed).
+#[inline]
+fn rect_bound_full(
+    grid: &GoalGrid,
+    bounds: &Bounds,
+    times: &[Real],
+    rect: Rect,
+    full: bool,
+) -> Option<(Real, bool)> {
+    let full = full || {
+        let count = grid.count(rect) as usize;
+        if count == 0 {
+            return None;
+        }
+        count == (rect.a1 - rect.a0) * (rect.c1 - rect.c0)
+    };
     let (yd, z) = grid.hull(rect);
-    bounds.depth_bound_with(yd, z, (times[rect.c0], times[rect.c1 - 1]))
+    bounds
+        .depth_bound_with(yd, z, (times[rect.c0], times[rect.c1 - 1]))
+        .map(|bound| (bound, full))
 }
 
 /// The refinement's candidates around `found`: an `m x m` grid over the grid cell centred on it.
