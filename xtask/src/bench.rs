@@ -1,5 +1,6 @@
-//! `cargo xtask bench`: the performance table of the pipeline (docs/performance.md) for the
-//! 960-, 9,600- and 96,000-policy scenarios; `cargo xtask bench --criterion [ARGS]` runs the
+//! `cargo xtask bench`: the performance table of the pipeline (docs/performance.md) for fig9 with
+//! the paper's envelope (960 policies, the case) and with the default one (1,440), and the
+//! 9,264- and 92,544-policy long terrains; `cargo xtask bench --criterion [ARGS]` runs the
 //! criterion benchmarks of the workspace instead.
 
 use std::path::PathBuf;
@@ -17,9 +18,14 @@ use crate::common::{load_scenario, seconds};
 /// Arguments of `bench`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Scenarios of the table (default: fig9, long-100m and long-1km).
+    /// Scenarios of the table (default: fig9 with the paper's envelope, fig9, long-100m and
+    /// long-1km).
     #[arg(value_name = "FILE")]
     files: Vec<PathBuf>,
+    /// Generate every scenario's policies with the paper's envelope
+    /// (`GenerationParams::paper_envelope`: 960 policies on fig9) instead of its own.
+    #[arg(long)]
+    paper_envelope: bool,
     /// Skip the naive (exhaustive reference) construction of the first scenario.
     #[arg(long)]
     no_naive: bool,
@@ -48,19 +54,28 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if let Some(extra) = &args.criterion {
         return criterion(extra);
     }
-    let files = if args.files.is_empty() {
-        ["fig9", "long-100m", "long-1km"]
-            .iter()
-            .map(|n| PathBuf::from(format!("scenarios/{n}.ron")))
-            .collect()
+    // (file, with the paper's envelope)
+    let files: Vec<(PathBuf, bool)> = if args.files.is_empty() {
+        [
+            ("fig9", true),
+            ("fig9", false),
+            ("long-100m", false),
+            ("long-1km", false),
+        ]
+        .iter()
+        .map(|&(n, paper)| (PathBuf::from(format!("scenarios/{n}.ron")), paper))
+        .collect()
     } else {
-        args.files.clone()
+        args.files
+            .iter()
+            .map(|f| (f.clone(), args.paper_envelope))
+            .collect()
     };
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut columns = Vec::new();
-    for (index, file) in files.iter().enumerate() {
+    for (index, (file, paper)) in files.iter().enumerate() {
         let naive = index == 0 && !args.no_naive;
-        let column = measure(file, threads, naive)
+        let column = measure(file, *paper, threads, naive)
             .with_context(|| format!("scenario {}", file.display()))?;
         eprintln!("{}: done", column.name);
         columns.push(column);
@@ -82,8 +97,19 @@ fn reset_peak_memory() {
     let _ = std::fs::write("/proc/self/clear_refs", "5");
 }
 
-fn measure(file: &std::path::Path, threads: usize, naive: bool) -> anyhow::Result<Column> {
-    let scenario = load_scenario(file)?;
+fn measure(
+    file: &std::path::Path,
+    paper_envelope: bool,
+    threads: usize,
+    naive: bool,
+) -> anyhow::Result<Column> {
+    let mut scenario = load_scenario(file)?;
+    if paper_envelope {
+        let paper = hop_regions::GenerationParams::paper_envelope();
+        scenario.generation.apex_height = paper.apex_height;
+        scenario.generation.energy_levels = paper.energy_levels;
+        scenario.name = format!("{}-paper", scenario.name);
+    }
     reset_peak_memory();
     let model = Model::new(scenario.params, &scenario.sensed);
     let t = Instant::now();

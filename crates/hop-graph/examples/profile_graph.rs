@@ -3,13 +3,13 @@
 //! hop-graph --example profile_graph [-- reference] [paper] [generate] [threads]`.
 //!
 //! - `paper`: the paper's envelope (apex heights `[0.2, 3]`, the four energy levels of
-//!   `scenarios/long-100m.ron`): 960 policies; without it the default envelope, 1440.
+//!   `scenarios/long-100m.ron`, `GenerationParams::paper_envelope`): 960 policies; without it the default envelope, 1440.
 //! - `generate`: only generate the policies (profile `hop_regions::generate`).
 //! - `reference`: the exhaustive reference construction instead of the fast one.
 
 use std::time::Instant;
 
-use hop_dynamics::{Interval, Params};
+use hop_dynamics::Params;
 use hop_graph::{GraphOptions, build, build_reference};
 use hop_regions::{GenerationParams, Model, generate};
 
@@ -22,16 +22,7 @@ fn main() {
         .unwrap_or(1);
     let model = Model::new(Params::default(), &hop_fixtures::paper_terrain());
     let params = if has("paper") {
-        GenerationParams {
-            apex_height: Interval::new(0.2, 3.0),
-            energy_levels: vec![
-                Interval::new(0.2, 0.7),
-                Interval::new(0.5, 1.3),
-                Interval::new(1.0, 2.2),
-                Interval::new(1.8, 3.0),
-            ],
-            ..GenerationParams::default()
-        }
+        GenerationParams::paper_envelope()
     } else {
         GenerationParams::default()
     };

@@ -98,6 +98,25 @@ pub struct GenerationParams {
     pub shift_sign: ShiftSign,
 }
 
+impl GenerationParams {
+    /// The defaults with the paper's envelope: apex heights `[0.2, 3]` above the virtual surface
+    /// and four energy levels `[0.2, 0.7]`, `[0.5, 1.3]`, `[1.0, 2.2]`, `[1.8, 3.0]` (those of
+    /// `scenarios/long-100m.ron` and `long-1km.ron`): 24 policies per section, 960 on the fig7 and
+    /// fig9 maps (the issue 8 performance targets are stated for this case).
+    pub fn paper_envelope() -> Self {
+        Self {
+            apex_height: Interval::new(0.2, 3.0),
+            energy_levels: vec![
+                Interval::new(0.2, 0.7),
+                Interval::new(0.5, 1.3),
+                Interval::new(1.0, 2.2),
+                Interval::new(1.8, 3.0),
+            ],
+            ..Self::default()
+        }
+    }
+}
+
 impl Default for GenerationParams {
     fn default() -> Self {
         Self {
