@@ -693,6 +693,11 @@ impl Policy {
         if !blocked {
             return false;
         }
+        // The descents stay within this stretch: search its pieces only (the same answers).
+        let window = surface.window(
+            (self.section.end - p_hi.max(0.0) / g).min(self.section.start) - margin,
+            (self.section.start - p_lo.min(0.0) / g).max(self.section.end) + margin,
+        );
         const N: usize = 48;
         for i in 0..=N {
             for j in 0..=N {
@@ -711,10 +716,7 @@ impl Policy {
                 let t_fall = v.y / g;
                 let apex_y = touchdown_y - v.x * t_fall;
                 let apex_z = self.surface_height + v.y * v.y / (2.0 * g);
-                if !model
-                    .surface()
-                    .arc_is_free(apex_y, apex_z, v.x, self.surface_height, g)
-                {
+                if !window.arc_is_free(apex_y, apex_z, v.x, self.surface_height, g) {
                     return true;
                 }
             }

@@ -35,4 +35,4 @@ mod terrain;
 
 pub use error::{Error, Result};
 pub use generate::{MAX_GENERATED_LENGTH, TerrainGenerator};
-pub use terrain::{Contact, ContactKind, HOLE_DEPTH, Piece, PieceSpec, Surface, Terrain};
+pub use terrain::{Contact, ContactKind, HOLE_DEPTH, Piece, PieceSpec, Surface, Terrain, Window};

@@ -366,26 +366,23 @@ impl Terrain {
         {
             return false;
         }
-        let t_end = (2.0 * (z - z_end) / gravity).sqrt();
-        let y_end = y + yd * t_end;
         if yd == 0.0 {
             return self.height_at(y) <= z_end;
         }
-        let (lo, hi) = if y <= y_end { (y, y_end) } else { (y_end, y) };
+        arc_is_free_over(&self.all, y, z, yd, z_end, gravity)
+    }
+
+    /// The pieces near `[lo, hi]`, for many queries there (see [`Window::arc_is_free`]): a query
+    /// then searches those pieces instead of the whole map (`O(log pieces)` each).
+    pub fn window(&self, lo: Real, hi: Real) -> Window<'_> {
         let first = self.all.partition_point(|p| p.end < lo);
-        for p in self.all[first..].iter().take_while(|p| p.start <= hi) {
-            if p.height <= z_end {
-                continue;
-            }
-            // Point of the piece (within the span) nearest the end of the arc.
-            let nearest = y_end.clamp(p.start.max(lo), p.end.min(hi));
-            let t = (nearest - y) / yd;
-            let arc_z = z - 0.5 * gravity * t * t;
-            if arc_z < p.height {
-                return false;
-            }
+        let last = first + self.all[first..].partition_point(|p| p.start <= hi);
+        Window {
+            terrain: self,
+            pieces: &self.all[first..last],
+            lo,
+            hi,
         }
-        true
     }
 
     /// Where the ballistic descent from the apex `(y, z)` with horizontal speed `yd` first meets the
@@ -464,4 +461,68 @@ impl Terrain {
 #[inline]
 fn valid_gravity(gravity: Real) -> bool {
     gravity.is_finite() && gravity > 0.0
+}
+
+/// The pieces of a [`Terrain`] near a stretch `[lo, hi]` ([`Terrain::window`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Window<'a> {
+    terrain: &'a Terrain,
+    /// Every piece of the terrain that meets `[lo, hi]`.
+    pieces: &'a [Piece],
+    lo: Real,
+    hi: Real,
+}
+
+impl Window<'_> {
+    /// Exactly [`Terrain::arc_is_free`]: over the window's pieces when the arc stays within
+    /// `[lo, hi]` (every piece the arc passes over is one of them), over the whole map otherwise.
+    pub fn arc_is_free(&self, y: Real, z: Real, yd: Real, z_end: Real, gravity: Real) -> bool {
+        if !(z >= z_end
+            && hop_dynamics::math::all_finite(&[y, z, yd, z_end])
+            && valid_gravity(gravity))
+        {
+            return false;
+        }
+        if yd == 0.0 {
+            return self.terrain.height_at(y) <= z_end;
+        }
+        let t_end = (2.0 * (z - z_end) / gravity).sqrt();
+        let y_end = y + yd * t_end;
+        let (lo, hi) = if y <= y_end { (y, y_end) } else { (y_end, y) };
+        if self.lo <= lo && hi <= self.hi {
+            arc_is_free_over(self.pieces, y, z, yd, z_end, gravity)
+        } else {
+            arc_is_free_over(&self.terrain.all, y, z, yd, z_end, gravity)
+        }
+    }
+}
+
+/// [`Terrain::arc_is_free`] for valid inputs and `yd != 0` over `pieces` (sorted): every piece the
+/// arc passes over must be among them.
+#[inline]
+fn arc_is_free_over(
+    pieces: &[Piece],
+    y: Real,
+    z: Real,
+    yd: Real,
+    z_end: Real,
+    gravity: Real,
+) -> bool {
+    let t_end = (2.0 * (z - z_end) / gravity).sqrt();
+    let y_end = y + yd * t_end;
+    let (lo, hi) = if y <= y_end { (y, y_end) } else { (y_end, y) };
+    let first = pieces.partition_point(|p| p.end < lo);
+    for p in pieces[first..].iter().take_while(|p| p.start <= hi) {
+        if p.height <= z_end {
+            continue;
+        }
+        // Point of the piece (within the span) nearest the end of the arc.
+        let nearest = y_end.clamp(p.start.max(lo), p.end.min(hi));
+        let t = (nearest - y) / yd;
+        let arc_z = z - 0.5 * gravity * t * t;
+        if arc_z < p.height {
+            return false;
+        }
+    }
+    true
 }

@@ -344,3 +344,39 @@ fn arcs_ending_exactly_on_an_edge() {
         ContactKind::Ground(1)
     );
 }
+
+/// A window answers `arc_is_free` exactly as the whole terrain does, for arcs inside it (searched
+/// over its pieces), across it and outside it (searched over the whole map), on random terrains.
+#[test]
+fn a_window_answers_arcs_as_the_terrain() {
+    let mut rng = crate::common::Rng::new(41);
+    let mut inside = 0;
+    for _ in 0..40 {
+        let t = crate::common::random_terrain(&mut rng);
+        let (lo_map, hi_map) = t.extent();
+        for _ in 0..20 {
+            let a = rng.range(lo_map - 1.0, hi_map + 1.0);
+            let b = a + rng.range(0.0, 3.0);
+            let window = t.window(a, b);
+            for _ in 0..50 {
+                let y = rng.range(a - 0.5, b + 0.5);
+                let z_end = rng.range(-1.0, 2.0);
+                let z = z_end + rng.range(0.0, 2.0);
+                let yd = if rng.chance(0.05) {
+                    0.0
+                } else {
+                    rng.range(-3.0, 3.0)
+                };
+                let want = t.arc_is_free(y, z, yd, z_end, G);
+                assert_eq!(
+                    window.arc_is_free(y, z, yd, z_end, G),
+                    want,
+                    "{y} {z} {yd} {z_end}"
+                );
+                let y_end = y + yd * (2.0 * (z - z_end) / G).sqrt();
+                inside += usize::from(a <= y.min(y_end) && y.max(y_end) <= b);
+            }
+        }
+    }
+    assert!(inside > 1000, "{inside} arcs inside their windows");
+}
