@@ -52,7 +52,7 @@ use std::cell::RefCell;
 use std::rc::Rc;
 
 use hop_dynamics::{Apex, Interval, Real, Vector2};
-use hop_regions::{Model, Policy};
+use hop_regions::{EDGE_MARGIN, Model, Policy};
 
 /// A point of `G_f(i) ∩ D(j)` and its depth inside `D(j)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,6 +127,34 @@ impl Rect {
     }
 }
 
+/// The liftoff points `l` whose stance shift from `policy`'s section is free
+/// (`Policy::goal_contains`: no piece higher than the policy's surface over the stretch from the
+/// section to `l`, [`EDGE_MARGIN`] beyond it): from the end of the nearest higher piece left of
+/// the section to the start of the nearest one right of it, each less the margin. The searches
+/// compare with it grown by `SLACK` (the round-off of a computed liftoff point is far below).
+fn free_liftoff(model: &Model, policy: &Policy) -> Interval {
+    let section = policy.section();
+    let (a, b) = (section.start, section.end);
+    let z_v = policy.surface_height();
+    let pieces = model.surface().pieces();
+    // The first piece reaching past a: pieces from there on the right, before it on the left.
+    let first = pieces.partition_point(|p| p.end <= a);
+    let right = pieces[first..]
+        .iter()
+        .find(|p| p.height > z_v)
+        .map_or(Real::INFINITY, |p| p.start);
+    let left = pieces[..first]
+        .iter()
+        .rev()
+        .find(|p| p.height > z_v)
+        .map_or(Real::NEG_INFINITY, |p| p.end);
+    if !(left <= a && b <= right) {
+        // A higher piece over the section itself (not generated): no narrowing.
+        return Interval::new(Real::NEG_INFINITY, Real::INFINITY);
+    }
+    Interval::new(left + EDGE_MARGIN, right - EDGE_MARGIN)
+}
+
 /// A node's velocity part of `G_f` not known yet (possibly feasible).
 const UNKNOWN: u8 = 0;
 /// A node whose liftoff velocity is infeasible.
@@ -150,6 +178,9 @@ pub struct GoalGrid {
     /// Node coordinates: `yd*` of column `a`, `z*` of row `c` (cell centres).
     yd_nodes: Vec<Real>,
     z_nodes: Vec<Real>,
+    /// The liftoff points whose stance shift is free (`Policy`'s stance-shift test), grown by a
+    /// margin: between the nearest pieces higher than the policy's surface on either side.
+    free_liftoff: Interval,
     /// Prefix sums of the feasibility marks, `(n + 1) x (n + 1)`, row `a`, column `c`.
     prefix: Vec<u32>,
     /// The travel times `T(z*)` of the grid's rows, per target surface height (its bits).
@@ -187,6 +218,7 @@ impl GoalGrid {
             z_nodes: (0..n)
                 .map(|c| b.z.lerp((c as Real + 0.5) / n as Real))
                 .collect(),
+            free_liftoff: free_liftoff(model, policy),
             prefix: Vec::new(),
             times: RefCell::new(Vec::new()),
             velocity: RefCell::new(Vec::new()),
@@ -465,10 +497,13 @@ struct Bounds {
     min_height: Real,
     /// `j`'s energy range (grown by the slack).
     energy_near: Interval,
-    /// The allowed travel `yd* T(z*)`.
+    /// The allowed travel `yd* T(z*)` (into which the candidate's touchdown is computed).
     band: Interval,
-    /// The band grown by the slack.
+    /// The travel of a point whose liftoff's stance shift is free (within `band`), grown by the
+    /// slack: a node outside it fails the goal test.
     band_near: Interval,
+    /// The liftoff points of `liftoff` whose stance shift is free, grown by the slack.
+    lifts_near: Interval,
     /// `i`'s liftoff range.
     liftoff: Interval,
     /// The middle of `j`'s section.
@@ -524,13 +559,26 @@ fn max(a: Real, b: Real) -> Real {
 }
 
 impl Bounds {
-    fn new(model: &Model, from: &Policy, to: &Policy) -> Option<Self> {
+    /// The constants for the pair `from -> to`; `free` holds every liftoff point of `from` whose
+    /// stance shift is free ([`GoalGrid`]'s `free_liftoff`).
+    fn new(model: &Model, from: &Policy, to: &Policy, free: Interval) -> Option<Self> {
         let liftoff = from.liftoff_range()?;
         let section = to.section();
         let span = section.span();
         let energy = to.energy();
         let near = |i: Interval| Interval::new(i.lo - SLACK, i.hi + SLACK);
         let band = Interval::new(span.lo - liftoff.hi, span.hi - liftoff.lo);
+        // A point of the intersection lifts off at a point of `liftoff` whose stance shift is
+        // free and lands on the section: its travel lies in this narrower band (a necessary
+        // condition only: the candidate is still centred over the whole liftoff range).
+        let lifts = Interval::new(
+            liftoff.lo.max(free.lo) - SLACK,
+            liftoff.hi.min(free.hi) + SLACK,
+        );
+        if !(lifts.lo <= lifts.hi) {
+            return None;
+        }
+        let free_band = Interval::new(span.lo - lifts.hi, span.hi - lifts.lo);
         let speed_in = to.speed_in();
         let heights = Interval::new(to.min_height(), energy.hi.max(to.min_height()));
         Some(Self {
@@ -541,7 +589,8 @@ impl Bounds {
             min_height: to.min_height() - SLACK,
             energy_near: near(energy),
             band,
-            band_near: near(band),
+            band_near: near(free_band),
+            lifts_near: lifts,
             liftoff,
             section_mid: span.mid(),
             span,
@@ -604,6 +653,11 @@ impl Bounds {
             return None;
         }
         let touchdown = (self.touchdown(p_lo), self.touchdown(p_hi));
+        // The candidate lifts off at its touchdown less its travel (the touchdown is
+        // nondecreasing in the travel): a stance shift that is free needs a liftoff in `lifts`.
+        if touchdown.1 - p_lo < self.lifts_near.lo || touchdown.0 - p_hi > self.lifts_near.hi {
+            return None;
+        }
         depth_bound(self, (v_lo, v_hi), (h_lo, h_hi), (e_lo, e_hi), touchdown)
     }
 
@@ -626,7 +680,7 @@ impl Bounds {
 /// equivalent height in `R_E`, flight height, touchdown on the section, touchdown on the flat
 /// ground) at its best point of the range, the smallest of them, plus a round-off slack; `None`
 /// when it is not positive.
-#[inline]
+#[inline(always)]
 fn depth_bound(
     b: &Bounds,
     speed: (Real, Real),
@@ -702,7 +756,7 @@ pub(crate) fn witness_with(
         return None;
     };
     let top = (|| {
-        let bounds = Bounds::new(model, from, to)?;
+        let bounds = Bounds::new(model, from, to, grid.free_liftoff)?;
         let (a0, a1) = grid.index_range(grid.yd, domain_box.yd.intersect(&bounds.speed)?)?;
         let (c0, c1) = grid.index_range(grid.z, domain_box.z)?;
         let rect = Rect { a0, a1, c0, c1 };
