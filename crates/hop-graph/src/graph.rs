@@ -4,8 +4,11 @@ use hop_dynamics::{Apex, Real};
 use hop_regions::{Model, Policy};
 use petgraph::graph::DiGraph;
 
+use std::collections::HashMap;
+
 use crate::search::{
-    GoalGrid, PairWork, Scratch, SearchGrid, Witness, witness_reference, witness_with,
+    GoalGrid, MarkKey, PairWork, Scratch, SearchGrid, SharedMarks, Witness, mark_key,
+    witness_reference, witness_with,
 };
 
 /// An edge `from -> to`: `from` can prepare `to`, `G_f(from) ∩ D(to) ≠ ∅`.
@@ -206,6 +209,7 @@ pub(crate) fn edges_from(
     from: &Policy,
     options: &GraphOptions,
     method: Method,
+    marks: &HashMap<MarkKey, SharedMarks>,
 ) -> (Vec<Edge>, GraphStats) {
     let mut stats = GraphStats::default();
     let mut out = Vec::new();
@@ -214,7 +218,10 @@ pub(crate) fn edges_from(
     };
     let n = options.grid.nodes;
     let grid = match method {
-        Method::Fast => GoalGrid::new(model, from, n),
+        Method::Fast => match marks.get(&mark_key(from, n)) {
+            Some(shared) => GoalGrid::with_shared(model, from, n, shared),
+            None => GoalGrid::new(model, from, n),
+        },
         Method::Reference => GoalGrid::exhaustive(model, from, n),
     };
     let Some(grid) = grid else {
@@ -333,8 +340,20 @@ pub(crate) fn edges_over(
         .collect();
     sources.sort_unstable();
     sources.dedup();
+    let marks = match method {
+        Method::Fast => shared_marks(model, policies, &sources, options),
+        Method::Reference => HashMap::new(),
+    };
     let per_source = |&i: &usize| {
-        let r = edges_from(model, policies, &by_y, &policies[i], options, method);
+        let r = edges_from(
+            model,
+            policies,
+            &by_y,
+            &policies[i],
+            options,
+            method,
+            &marks,
+        );
         progress();
         r
     };
@@ -399,6 +418,41 @@ fn build_with(
     stats.pairs = policies.len() * policies.len();
     tracing::debug!(?stats, "prepares graph built");
     PreparesGraph::from_edges(policies.len(), edges, stats)
+}
+
+/// The certified velocity marks of the sources' grids, once per [`MarkKey`] (the same kind and
+/// level on every section): certified on the first source of each key (in id order), in parallel.
+/// Any policy of the key gives marks that hold every feasible node of the others' grids, so the
+/// edges never depend on which one was certified.
+fn shared_marks(
+    model: &Model,
+    policies: &[Policy],
+    sources: &[usize],
+    options: &GraphOptions,
+) -> HashMap<MarkKey, SharedMarks> {
+    let n = options.grid.nodes;
+    let mut firsts: Vec<(MarkKey, usize)> = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    for &i in sources {
+        let key = mark_key(&policies[i], n);
+        if policies[i].goal_box().is_some() && seen.insert(key) {
+            firsts.push((key, i));
+        }
+    }
+    let certify =
+        |&(key, i): &(MarkKey, usize)| SharedMarks::of(model, &policies[i], n).map(|m| (key, m));
+    let certified: Vec<Option<(MarkKey, SharedMarks)>> = run(options.threads, || {
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            firsts.par_iter().map(certify).collect()
+        }
+        #[cfg(not(feature = "parallel"))]
+        {
+            firsts.iter().map(certify).collect()
+        }
+    });
+    certified.into_iter().flatten().collect()
 }
 
 /// Runs `f` on a pool of `threads` workers (or rayon's global pool).

@@ -24,8 +24,13 @@
 //! is left unmarked (the part of `G_f` that depends on `(yd*, z*)` only). The marks are certified
 //! cell by cell: `Policy::goal_velocity_margin` is 1-Lipschitz in the liftoff velocity, so one
 //! evaluation at a cell's centre decides the whole cell unless the margin is within the cell's
-//! half diagonal; only those cells are subdivided, down to cells of 4 x 4 nodes, which stay
-//! marked (possibly feasible: the exact test comes when a node is scored).
+//! half diagonal (plus 1e-9, far above round-off); only those cells are subdivided, down to
+//! single nodes; a node the margin does not decide stays marked (possibly feasible: the exact test
+//! comes when it is scored). A decided node's mark answers the velocity part of the goal test.
+//! The marks depend on the policy only through its kind and level ([`MarkKey`]: the same
+//! touchdown-velocity set and goal box in `(yd*, s)` on every section, the nodes differing by the
+//! round-off of `s` only, far inside the 1e-9): the graph certifies one policy per key and shares
+//! its marks with the others.
 //!
 //! **The reference** ([`witness_reference`]) tries every node of `i`'s grid inside `j`'s domain
 //! box exactly, keeps the deepest (first in `(yd*, z*)` index order among equals), then refines on
@@ -50,6 +55,7 @@
 
 use std::cell::RefCell;
 use std::rc::Rc;
+use std::sync::Arc;
 
 use hop_dynamics::{Apex, Interval, Real, Vector2};
 use hop_regions::{EDGE_MARGIN, Model, Policy};
@@ -181,34 +187,95 @@ pub struct GoalGrid {
     /// The liftoff points whose stance shift is free (`Policy`'s stance-shift test), grown by a
     /// margin: between the nearest pieces higher than the policy's surface on either side.
     free_liftoff: Interval,
-    /// Prefix sums of the feasibility marks, `(n + 1) x (n + 1)`, row `a`, column `c`.
-    prefix: Vec<u32>,
+    /// Prefix sums of the feasibility marks, `(n + 1) x (n + 1)`, row `a`, column `c` (shared by
+    /// the policies of a [`MarkKey`]).
+    prefix: Arc<[u32]>,
     /// The travel times `T(z*)` of the grid's rows, per target surface height (its bits).
     times: RefCell<Vec<(u64, Rc<[Real]>)>>,
     /// `Policy::goal_velocity_contains` of each node once known ([`UNKNOWN`], [`NO`], [`YES`]):
     /// it depends on the node only, and the searches towards every target score the same nodes.
-    /// The certification fills it where it decides (an exact single node, or a cell whose margin
-    /// exceeds its radius by far more than round-off); the rest is computed when first scored.
+    /// The certification fills it where it decides (a cell or node whose margin exceeds its
+    /// radius by far more than round-off); the rest is computed when first scored.
     velocity: RefCell<Vec<u8>>,
+}
+
+/// What the certified marks of a policy's grid depend on (bits): the grid size, the speed ranges,
+/// the energy range, the minimum height and the gain and angle bounds. Policies with the same key
+/// (the same kind and level on any section and height) have the same touchdown-velocity set and
+/// the same goal box in `(yd*, s)`: their grids' nodes differ only by the round-off of
+/// `s = sqrt(2 g (z* - z_v))`, far below the margin a certified mark keeps.
+pub(crate) type MarkKey = [u64; 13];
+
+/// The key of `policy`'s marks on an `n x n` grid.
+pub(crate) fn mark_key(policy: &Policy, n: usize) -> MarkKey {
+    let (v, o, e, u) = (
+        policy.speed_in(),
+        policy.speed_out(),
+        policy.energy(),
+        policy.controls(),
+    );
+    [
+        n as u64,
+        v.lo.to_bits(),
+        v.hi.to_bits(),
+        o.lo.to_bits(),
+        o.hi.to_bits(),
+        e.lo.to_bits(),
+        e.hi.to_bits(),
+        policy.min_height().to_bits(),
+        u.k.lo.to_bits(),
+        u.k.hi.to_bits(),
+        u.theta.lo.to_bits(),
+        u.theta.hi.to_bits(),
+        u64::from(policy.goal_box().is_some()),
+    ]
+}
+
+/// Certified marks and their prefix sums, shared by the grids of one [`MarkKey`].
+#[derive(Debug, Clone)]
+pub(crate) struct SharedMarks {
+    marks: Arc<[u8]>,
+    prefix: Arc<[u32]>,
+}
+
+impl SharedMarks {
+    /// The certified marks of `policy`'s grid (`None` without a goal box).
+    pub(crate) fn of(model: &Model, policy: &Policy, n: usize) -> Option<Self> {
+        let grid = GoalGrid::new(model, policy, n)?;
+        Some(Self {
+            marks: grid.velocity.into_inner().into(),
+            prefix: grid.prefix,
+        })
+    }
 }
 
 impl GoalGrid {
     /// The grid of `policy` with `n` nodes per axis, its marks certified by cells (see the module
-    /// docs): every feasible node is marked, and so are the nodes of small cells near the boundary
-    /// of the feasible set; `None` without a goal box.
+    /// docs): every feasible node is marked, and so are the nodes that the margin does not decide
+    /// (at the boundary of the feasible set, within 1e-9); `None` without a goal box.
     pub fn new(model: &Model, policy: &Policy, n: usize) -> Option<Self> {
         Self::with_marks(model, policy, n, true)
     }
 
-    /// The same grid, every node tested exactly: exactly the feasible nodes are marked.
-    pub fn exhaustive(model: &Model, policy: &Policy, n: usize) -> Option<Self> {
-        Self::with_marks(model, policy, n, false)
+    /// The grid of `policy` with the certified marks of a policy of the same [`MarkKey`].
+    pub(crate) fn with_shared(
+        model: &Model,
+        policy: &Policy,
+        n: usize,
+        shared: &SharedMarks,
+    ) -> Option<Self> {
+        let mut grid = Self::bare(policy, n)?;
+        grid.free_liftoff = free_liftoff(model, policy);
+        grid.prefix = Arc::clone(&shared.prefix);
+        grid.velocity = RefCell::new(shared.marks.to_vec());
+        Some(grid)
     }
 
-    fn with_marks(model: &Model, policy: &Policy, n: usize, certify: bool) -> Option<Self> {
+    /// The grid's nodes, no marks yet.
+    fn bare(policy: &Policy, n: usize) -> Option<Self> {
         let n = n.max(2);
         let b = policy.goal_box()?;
-        let mut grid = Self {
+        Some(Self {
             yd: b.yd,
             z: b.z,
             n,
@@ -218,11 +285,22 @@ impl GoalGrid {
             z_nodes: (0..n)
                 .map(|c| b.z.lerp((c as Real + 0.5) / n as Real))
                 .collect(),
-            free_liftoff: free_liftoff(model, policy),
-            prefix: Vec::new(),
+            free_liftoff: Interval::new(Real::NEG_INFINITY, Real::INFINITY),
+            prefix: Arc::from(Vec::new()),
             times: RefCell::new(Vec::new()),
             velocity: RefCell::new(Vec::new()),
-        };
+        })
+    }
+
+    /// The same grid, every node tested exactly: exactly the feasible nodes are marked.
+    pub fn exhaustive(model: &Model, policy: &Policy, n: usize) -> Option<Self> {
+        Self::with_marks(model, policy, n, false)
+    }
+
+    fn with_marks(model: &Model, policy: &Policy, n: usize, certify: bool) -> Option<Self> {
+        let mut grid = Self::bare(policy, n)?;
+        grid.free_liftoff = free_liftoff(model, policy);
+        let n = grid.n;
         let mut marks = vec![UNKNOWN; n * n];
         let all = Rect {
             a0: 0,
@@ -251,7 +329,7 @@ impl GoalGrid {
                 *out = up + running;
             }
         }
-        grid.prefix = prefix;
+        grid.prefix = prefix.into();
         grid.velocity = RefCell::new(marks);
         Some(grid)
     }
@@ -262,18 +340,12 @@ impl GoalGrid {
     }
 
     /// Marks the nodes of `rect` ([`NO`], [`YES`] or [`UNKNOWN`], possibly feasible): whole cells
-    /// decided by the Lipschitz margin; a cell of at most `LEAF x LEAF` nodes that the margin does
-    /// not decide is left [`UNKNOWN`] (the exact test of every node scored comes later, in
-    /// [`try_node`]). A cell is decided feasible only when its margin exceeds its half diagonal by
-    /// `SLACK` (1e-9, a million times the round-off of the margin and of
-    /// `Policy::goal_velocity_contains`), so the exact test answers yes at each of its nodes.
+    /// decided by the Lipschitz margin; a node that the margin does not decide is left
+    /// [`UNKNOWN`] (the exact test of every node scored comes later, in [`try_node`]). A cell is
+    /// decided only when its margin exceeds its half diagonal by `SLACK` (1e-9, a million times
+    /// the round-off of the margin, of `Policy::goal_velocity_contains` and of the nodes' `s`
+    /// between policies of one [`MarkKey`]), so the exact test gives the mark at each of its nodes.
     fn certify(&self, model: &Model, policy: &Policy, rect: Rect, marks: &mut [u8]) {
-        const LEAF: usize = 4;
-        if rect.is_node() {
-            marks[rect.a0 * self.n + rect.c0] =
-                known(self.exact_mark(model, policy, rect.a0, rect.c0));
-            return;
-        }
         let (yd, z) = self.hull(rect);
         let g = model.gravity();
         let drop_lo = z.lo - policy.surface_height();
@@ -296,10 +368,9 @@ impl GoalGrid {
         } else {
             None
         };
-        let small = rect.a1 - rect.a0 <= LEAF && rect.c1 - rect.c0 <= LEAF;
         let mark = match decided {
             Some(inside) => Some(known(inside)),
-            None => small.then_some(UNKNOWN),
+            None => rect.is_node().then_some(UNKNOWN),
         };
         match mark {
             Some(mark) => {
@@ -985,4 +1056,59 @@ pub fn witness_reference(
         }
     }
     Some(best)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hop_dynamics::Params;
+    use hop_regions::{GenerationParams, generate};
+
+    /// The marks certified on one policy of a key, given to every policy of the key, hold each
+    /// one's feasible nodes (none marked `NO` is feasible) and decide only what its exact test
+    /// says (a `YES` node is feasible), on the paper terrain with both envelopes.
+    #[test]
+    fn shared_marks_are_sound_for_every_policy_of_their_key() {
+        let model = Model::new(Params::default(), &hop_fixtures::paper_terrain());
+        let n = 32;
+        for params in [
+            GenerationParams::default(),
+            GenerationParams::paper_envelope(),
+        ] {
+            let policies = generate(&model, &params).unwrap().policies;
+            let mut shared: Vec<(MarkKey, SharedMarks)> = Vec::new();
+            let (mut grids, mut decided) = (0, 0);
+            for p in &policies {
+                let key = mark_key(p, n);
+                if !shared.iter().any(|(k, _)| *k == key) {
+                    if let Some(m) = SharedMarks::of(&model, p, n) {
+                        shared.push((key, m));
+                    }
+                }
+                let Some((_, marks)) = shared.iter().find(|(k, _)| *k == key) else {
+                    assert!(p.goal_box().is_none());
+                    continue;
+                };
+                let grid = GoalGrid::with_shared(&model, p, n, marks).unwrap();
+                grids += 1;
+                for a in 0..n {
+                    for c in 0..n {
+                        let (yd, z) = grid.node(a, c);
+                        let exact = p.goal_velocity_contains(&model, yd, z);
+                        let mark = marks.marks[a * n + c];
+                        assert!(mark != NO || !exact, "{} node {a} {c}", p.name());
+                        assert!(mark != YES || exact, "{} node {a} {c}", p.name());
+                        assert_eq!(grid.is_marked(a, c), mark != NO);
+                        decided += usize::from(mark != UNKNOWN);
+                    }
+                }
+            }
+            assert!(
+                shared.len() < grids / 10,
+                "{} keys for {grids} grids",
+                shared.len()
+            );
+            assert!(decided > grids * n * n * 9 / 10, "{decided} decided");
+        }
+    }
 }
