@@ -227,11 +227,12 @@ pub(crate) fn edges_from(
     let Some(grid) = grid else {
         return (out, stats);
     };
-    let mut shared: Vec<(DomainKey, Option<Witness>)> = Vec::new();
+    // The searched targets' answers, with their domain box's lower y end (the order of `near`).
+    let mut shared: Vec<(Real, DomainKey, Option<Witness>)> = Vec::new();
     let mut scratch = Scratch::default();
     // Domain boxes sorted by their lower y end: only those near the goal box can overlap it.
     let near = by_y.near(goal_box.y.lo, goal_box.y.hi);
-    for &(_, hi, to) in near {
+    for &(lo, hi, to) in near {
         if hi < goal_box.y.lo {
             continue;
         }
@@ -248,8 +249,15 @@ pub(crate) fn edges_from(
             Method::Fast => {
                 // Kinds that differ only in their goal sets (ff and fb, bb and bf) share the
                 // domain: the search towards the second gives what it gave towards the first.
+                // The same domain has the same box: only the latest answers, those of boxes
+                // starting at the same `y` (contiguous in `near`), can be its.
                 let key = domain_key(target);
-                if let Some((_, w)) = shared.iter().find(|(k, _)| *k == key) {
+                let earlier = shared
+                    .iter()
+                    .rev()
+                    .take_while(|(l, _, _)| *l == lo)
+                    .find(|(_, k, _)| *k == key);
+                if let Some((_, _, w)) = earlier {
                     stats.shared_domain += 1;
                     if let Some(w) = *w {
                         out.push(edge(from, to, target, w));
@@ -275,7 +283,7 @@ pub(crate) fn edges_from(
                 } else {
                     stats.tested += 1;
                 }
-                shared.push((key, w));
+                shared.push((lo, key, w));
                 w
             }
             Method::Reference => {

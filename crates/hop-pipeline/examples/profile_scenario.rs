@@ -1,6 +1,8 @@
 //! Loads a scenario and generates its policies once, printing the count, the time and a checksum
 //! of the policies (a target for `valgrind --tool=callgrind`): `cargo run --release -p
-//! hop-scenario --example profile_generate -- scenarios/long-1km.ron`.
+//! hop-pipeline --example profile_scenario -- scenarios/long-1km.ron [graph] [threads]`; with
+//! `graph`, also builds the prepares graph on `threads` threads (1) and prints its time and an
+//! edge checksum.
 
 use std::time::Instant;
 
@@ -33,5 +35,31 @@ fn main() {
         "{path}: {} policies generated in {:.1} ms (policy checksum {checksum:016x})",
         policies.len(),
         elapsed * 1e3
+    );
+    if !args.iter().any(|a| a == "graph") {
+        return;
+    }
+    let options = hop_graph::GraphOptions {
+        threads: Some(threads),
+        ..Default::default()
+    };
+    let t = Instant::now();
+    let graph = hop_graph::build(&model, &policies, &options, &|| {});
+    let elapsed = t.elapsed().as_secs_f64();
+    let checksum = graph.edges().iter().fold(0xcbf2_9ce4_8422_2325u64, |h, e| {
+        [
+            e.from as u64,
+            e.to as u64,
+            e.witness.y.to_bits(),
+            e.witness.z.to_bits(),
+            e.witness.yd.to_bits(),
+            e.depth.to_bits(),
+        ]
+        .iter()
+        .fold(h, |h, &x| (h ^ x).wrapping_mul(0x0100_0000_01b3))
+    });
+    println!(
+        "{path}: {} edges in {elapsed:.3} s on {threads} threads (edge checksum {checksum:016x})",
+        graph.edges().len()
     );
 }
