@@ -9,9 +9,16 @@ use std::time::Instant;
 use hop_regions::{Model, generate};
 
 fn main() {
-    let path = std::env::args()
-        .nth(1)
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let path = args
+        .iter()
+        .find(|a| a.ends_with(".ron"))
+        .cloned()
         .unwrap_or("scenarios/fig9.ron".into());
+    let threads = args
+        .iter()
+        .find_map(|a| a.parse::<usize>().ok())
+        .unwrap_or(1);
     let text = std::fs::read_to_string(&path).expect("read the scenario");
     let scenario = hop_scenario::load(&path, &text).expect("a valid scenario");
     let model = Model::new(scenario.params, &scenario.sensed);
