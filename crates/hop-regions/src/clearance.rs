@@ -92,6 +92,20 @@ fn free_arc_clearance(model: &Model, y: Real, z: Real, yd: Real, z_end: Real, ca
         if h <= z_end || s - span_hi >= *best || span_lo - e >= *best {
             return;
         }
+        // So does the height above the top of the arc's part within `best` of the piece in `y`
+        // (lowest at its end nearest the arc's end; the arc's other points are farther than
+        // `best` sideways), with a margin far above round-off: such a piece cannot lower `best`.
+        if best.is_finite() && yd != 0.0 {
+            let reach = if yd > 0.0 {
+                (e + *best).min(end_y)
+            } else {
+                (s - *best).max(end_y)
+            };
+            let t = ((reach - y) / yd).clamp(0.0, t_end);
+            if z - 0.5 * g * t * t - h >= *best + 1e-9 {
+                return;
+            }
+        }
         *best = best
             .min(point_to_block(y, z, s, e, h))
             .min(point_to_block(end_y, end_z, s, e, h));
