@@ -348,24 +348,25 @@ pub(crate) fn edges_over(
         .collect();
     sources.sort_unstable();
     sources.dedup();
-    let marks = match method {
-        Method::Fast => shared_marks(model, policies, &sources, options),
-        Method::Reference => HashMap::new(),
-    };
-    let per_source = |&i: &usize| {
-        let r = edges_from(
-            model,
-            policies,
-            &by_y,
-            &policies[i],
-            options,
-            method,
-            &marks,
-        );
-        progress();
-        r
-    };
+    // One pool for both stages: the shared marks, then the sources.
     let results: Vec<(Vec<Edge>, GraphStats)> = run(options.threads, || {
+        let marks = match method {
+            Method::Fast => shared_marks(model, policies, &sources, options),
+            Method::Reference => HashMap::new(),
+        };
+        let per_source = |&i: &usize| {
+            let r = edges_from(
+                model,
+                policies,
+                &by_y,
+                &policies[i],
+                options,
+                method,
+                &marks,
+            );
+            progress();
+            r
+        };
         #[cfg(feature = "parallel")]
         {
             use rayon::prelude::*;
@@ -449,17 +450,14 @@ fn shared_marks(
     }
     let certify =
         |&(key, i): &(MarkKey, usize)| SharedMarks::of(model, &policies[i], n).map(|m| (key, m));
-    let certified: Vec<Option<(MarkKey, SharedMarks)>> = run(options.threads, || {
-        #[cfg(feature = "parallel")]
-        {
-            use rayon::prelude::*;
-            firsts.par_iter().map(certify).collect()
-        }
-        #[cfg(not(feature = "parallel"))]
-        {
-            firsts.iter().map(certify).collect()
-        }
-    });
+    // On the caller's pool (`edges_over` runs this inside its `run`).
+    #[cfg(feature = "parallel")]
+    let certified: Vec<Option<(MarkKey, SharedMarks)>> = {
+        use rayon::prelude::*;
+        firsts.par_iter().map(certify).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let certified: Vec<Option<(MarkKey, SharedMarks)>> = firsts.iter().map(certify).collect();
     certified.into_iter().flatten().collect()
 }
 
