@@ -296,16 +296,29 @@ pub fn generate(model: &Model, params: &GenerationParams) -> Result<Generated> {
     }
     let (sections, skipped) = sections(model, params);
     let envelope = params.envelope();
-    let mut policies =
-        Vec::with_capacity(sections.len() * Kind::ALL.len() * params.energy_levels.len());
-    for section in &sections {
+    // Per section the kinds, then the levels; ids in that order. Each policy depends only on
+    // its own specification, so the sections are generated in parallel (behind `parallel`) and
+    // collected in order: the same table whatever the thread count.
+    let levels = params.energy_levels.len();
+    let per_section = Kind::ALL.len() * levels;
+    let of_section = |(index, section): (usize, &Section)| -> Vec<Policy> {
+        let mut out = Vec::with_capacity(per_section);
         for kind in Kind::ALL {
-            for level in 0..params.energy_levels.len() {
-                let policy = params.policy(model, envelope, policies.len(), *section, kind, level);
-                policies.push(policy);
+            for level in 0..levels {
+                let id = index * per_section + out.len();
+                out.push(params.policy(model, envelope, id, *section, kind, level));
             }
         }
-    }
+        out
+    };
+    #[cfg(feature = "parallel")]
+    let policies: Vec<Policy> = {
+        use rayon::prelude::*;
+        let chunks: Vec<Vec<Policy>> = sections.par_iter().enumerate().map(of_section).collect();
+        chunks.into_iter().flatten().collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let policies: Vec<Policy> = sections.iter().enumerate().flat_map(of_section).collect();
     Ok(Generated {
         sections,
         policies,
