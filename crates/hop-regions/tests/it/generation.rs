@@ -195,3 +195,24 @@ fn a_tiny_section_length_is_refused_not_allocated() {
         "{e}"
     );
 }
+
+/// Generation in parallel gives the same policies, in the same order, on one thread as on three.
+#[cfg(feature = "parallel")]
+#[test]
+fn generation_does_not_depend_on_the_thread_count() {
+    let model = hop_regions::Model::new(
+        hop_dynamics::Params::default(),
+        &hop_fixtures::paper_terrain(),
+    );
+    let params = hop_regions::GenerationParams::default();
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| hop_regions::generate(&model, &params).unwrap())
+    };
+    let (one, three) = (on(1), on(3));
+    assert_eq!(one.policies.len(), 1440);
+    assert_eq!(one, three);
+}
