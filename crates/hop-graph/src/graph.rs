@@ -4,7 +4,12 @@ use hop_dynamics::{Apex, Real};
 use hop_regions::{Model, Policy};
 use petgraph::graph::DiGraph;
 
-use crate::search::{GoalGrid, PairWork, SearchGrid, Witness, witness, witness_reference};
+use std::collections::HashMap;
+
+use crate::search::{
+    GoalGrid, MarkKey, PairWork, Scratch, SearchGrid, SharedMarks, Witness, mark_key,
+    witness_reference, witness_with,
+};
 
 /// An edge `from -> to`: `from` can prepare `to`, `G_f(from) ∩ D(to) ≠ ∅`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -204,6 +209,7 @@ pub(crate) fn edges_from(
     from: &Policy,
     options: &GraphOptions,
     method: Method,
+    marks: &HashMap<MarkKey, SharedMarks>,
 ) -> (Vec<Edge>, GraphStats) {
     let mut stats = GraphStats::default();
     let mut out = Vec::new();
@@ -212,16 +218,21 @@ pub(crate) fn edges_from(
     };
     let n = options.grid.nodes;
     let grid = match method {
-        Method::Fast => GoalGrid::new(model, from, n),
+        Method::Fast => match marks.get(&mark_key(from, n)) {
+            Some(shared) => GoalGrid::with_shared(model, from, n, shared),
+            None => GoalGrid::new(model, from, n),
+        },
         Method::Reference => GoalGrid::exhaustive(model, from, n),
     };
     let Some(grid) = grid else {
         return (out, stats);
     };
-    let mut shared: Vec<(DomainKey, Option<Witness>)> = Vec::new();
+    // The searched targets' answers, with their domain box's lower y end (the order of `near`).
+    let mut shared: Vec<(Real, DomainKey, Option<Witness>)> = Vec::new();
+    let mut scratch = Scratch::default();
     // Domain boxes sorted by their lower y end: only those near the goal box can overlap it.
     let near = by_y.near(goal_box.y.lo, goal_box.y.hi);
-    for &(_, hi, to) in near {
+    for &(lo, hi, to) in near {
         if hi < goal_box.y.lo {
             continue;
         }
@@ -238,8 +249,15 @@ pub(crate) fn edges_from(
             Method::Fast => {
                 // Kinds that differ only in their goal sets (ff and fb, bb and bf) share the
                 // domain: the search towards the second gives what it gave towards the first.
+                // The same domain has the same box: only the latest answers, those of boxes
+                // starting at the same `y` (contiguous in `near`), can be its.
                 let key = domain_key(target);
-                if let Some((_, w)) = shared.iter().find(|(k, _)| *k == key) {
+                let earlier = shared
+                    .iter()
+                    .rev()
+                    .take_while(|(l, _, _)| *l == lo)
+                    .find(|(_, k, _)| *k == key);
+                if let Some((_, _, w)) = earlier {
                     stats.shared_domain += 1;
                     if let Some(w) = *w {
                         out.push(edge(from, to, target, w));
@@ -247,7 +265,15 @@ pub(crate) fn edges_from(
                     continue;
                 }
                 let mut work = PairWork::default();
-                let w = witness(model, from, target, &grid, &options.grid, &mut work);
+                let w = witness_with(
+                    model,
+                    from,
+                    target,
+                    &grid,
+                    &options.grid,
+                    &mut work,
+                    &mut scratch,
+                );
                 stats.exact_tests += work.exact_tests;
                 stats.bounded += work.bounded;
                 if work.rejected_closed_form {
@@ -257,7 +283,7 @@ pub(crate) fn edges_from(
                 } else {
                     stats.tested += 1;
                 }
-                shared.push((key, w));
+                shared.push((lo, key, w));
                 w
             }
             Method::Reference => {
@@ -322,12 +348,25 @@ pub(crate) fn edges_over(
         .collect();
     sources.sort_unstable();
     sources.dedup();
-    let per_source = |&i: &usize| {
-        let r = edges_from(model, policies, &by_y, &policies[i], options, method);
-        progress();
-        r
-    };
+    // One pool for both stages: the shared marks, then the sources.
     let results: Vec<(Vec<Edge>, GraphStats)> = run(options.threads, || {
+        let marks = match method {
+            Method::Fast => shared_marks(model, policies, &sources, options),
+            Method::Reference => HashMap::new(),
+        };
+        let per_source = |&i: &usize| {
+            let r = edges_from(
+                model,
+                policies,
+                &by_y,
+                &policies[i],
+                options,
+                method,
+                &marks,
+            );
+            progress();
+            r
+        };
         #[cfg(feature = "parallel")]
         {
             use rayon::prelude::*;
@@ -388,6 +427,38 @@ fn build_with(
     stats.pairs = policies.len() * policies.len();
     tracing::debug!(?stats, "prepares graph built");
     PreparesGraph::from_edges(policies.len(), edges, stats)
+}
+
+/// The certified velocity marks of the sources' grids, once per [`MarkKey`] (the same kind and
+/// level on every section): certified on the first source of each key (in id order), in parallel.
+/// Any policy of the key gives marks that hold every feasible node of the others' grids, so the
+/// edges never depend on which one was certified.
+fn shared_marks(
+    model: &Model,
+    policies: &[Policy],
+    sources: &[usize],
+    options: &GraphOptions,
+) -> HashMap<MarkKey, SharedMarks> {
+    let n = options.grid.nodes;
+    let mut firsts: Vec<(MarkKey, usize)> = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    for &i in sources {
+        let key = mark_key(&policies[i], n);
+        if policies[i].goal_box().is_some() && seen.insert(key) {
+            firsts.push((key, i));
+        }
+    }
+    let certify =
+        |&(key, i): &(MarkKey, usize)| SharedMarks::of(model, &policies[i], n).map(|m| (key, m));
+    // On the caller's pool (`edges_over` runs this inside its `run`).
+    #[cfg(feature = "parallel")]
+    let certified: Vec<Option<(MarkKey, SharedMarks)>> = {
+        use rayon::prelude::*;
+        firsts.par_iter().map(certify).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let certified: Vec<Option<(MarkKey, SharedMarks)>> = firsts.iter().map(certify).collect();
+    certified.into_iter().flatten().collect()
 }
 
 /// Runs `f` on a pool of `threads` workers (or rayon's global pool).

@@ -24,8 +24,13 @@
 //! is left unmarked (the part of `G_f` that depends on `(yd*, z*)` only). The marks are certified
 //! cell by cell: `Policy::goal_velocity_margin` is 1-Lipschitz in the liftoff velocity, so one
 //! evaluation at a cell's centre decides the whole cell unless the margin is within the cell's
-//! half diagonal; only those cells are subdivided, down to cells of 4 x 4 nodes, which stay
-//! marked (possibly feasible: the exact test comes when a node is scored).
+//! half diagonal (plus 1e-9, far above round-off); only those cells are subdivided, down to
+//! single nodes; a node the margin does not decide stays marked (possibly feasible: the exact test
+//! comes when it is scored). A decided node's mark answers the velocity part of the goal test.
+//! The marks depend on the policy only through its kind and level ([`MarkKey`]: the same
+//! touchdown-velocity set and goal box in `(yd*, s)` on every section, the nodes differing by the
+//! round-off of `s` only, far inside the 1e-9): the graph certifies one policy per key and shares
+//! its marks with the others.
 //!
 //! **The reference** ([`witness_reference`]) tries every node of `i`'s grid inside `j`'s domain
 //! box exactly, keeps the deepest (first in `(yd*, z*)` index order among equals), then refines on
@@ -50,9 +55,10 @@
 
 use std::cell::RefCell;
 use std::rc::Rc;
+use std::sync::Arc;
 
 use hop_dynamics::{Apex, Interval, Real, Vector2};
-use hop_regions::{Model, Policy};
+use hop_regions::{EDGE_MARGIN, Model, Policy};
 
 /// A point of `G_f(i) ∩ D(j)` and its depth inside `D(j)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,6 +133,47 @@ impl Rect {
     }
 }
 
+/// The liftoff points `l` whose stance shift from `policy`'s section is free
+/// (`Policy::goal_contains`: no piece higher than the policy's surface over the stretch from the
+/// section to `l`, [`EDGE_MARGIN`] beyond it): from the end of the nearest higher piece left of
+/// the section to the start of the nearest one right of it, each less the margin. The searches
+/// compare with it grown by `SLACK` (the round-off of a computed liftoff point is far below).
+fn free_liftoff(model: &Model, policy: &Policy) -> Interval {
+    let section = policy.section();
+    let (a, b) = (section.start, section.end);
+    let z_v = policy.surface_height();
+    let pieces = model.surface().pieces();
+    // The first piece reaching past a: pieces from there on the right, before it on the left.
+    let first = pieces.partition_point(|p| p.end <= a);
+    let right = pieces[first..]
+        .iter()
+        .find(|p| p.height > z_v)
+        .map_or(Real::INFINITY, |p| p.start);
+    let left = pieces[..first]
+        .iter()
+        .rev()
+        .find(|p| p.height > z_v)
+        .map_or(Real::NEG_INFINITY, |p| p.end);
+    if !(left <= a && b <= right) {
+        // A higher piece over the section itself (not generated): no narrowing.
+        return Interval::new(Real::NEG_INFINITY, Real::INFINITY);
+    }
+    Interval::new(left + EDGE_MARGIN, right - EDGE_MARGIN)
+}
+
+/// A node's velocity part of `G_f` not known yet (possibly feasible).
+const UNKNOWN: u8 = 0;
+/// A node whose liftoff velocity is infeasible.
+const NO: u8 = 1;
+/// A node whose liftoff velocity is feasible.
+const YES: u8 = 2;
+
+/// [`YES`] or [`NO`].
+#[inline]
+fn known(inside: bool) -> u8 {
+    if inside { YES } else { NO }
+}
+
 /// The `(yd*, z*)` grid over a policy's goal box and which of its nodes have a feasible liftoff
 /// velocity (`Policy::goal_velocity_contains`).
 #[derive(Debug, Clone, PartialEq)]
@@ -137,32 +184,98 @@ pub struct GoalGrid {
     /// Node coordinates: `yd*` of column `a`, `z*` of row `c` (cell centres).
     yd_nodes: Vec<Real>,
     z_nodes: Vec<Real>,
-    /// Prefix sums of the feasibility marks, `(n + 1) x (n + 1)`, row `a`, column `c`.
-    prefix: Vec<u32>,
+    /// The liftoff points whose stance shift is free (`Policy`'s stance-shift test), grown by a
+    /// margin: between the nearest pieces higher than the policy's surface on either side.
+    free_liftoff: Interval,
+    /// Prefix sums of the feasibility marks, `(n + 1) x (n + 1)`, row `a`, column `c` (shared by
+    /// the policies of a [`MarkKey`]).
+    prefix: Arc<[u32]>,
     /// The travel times `T(z*)` of the grid's rows, per target surface height (its bits).
     times: RefCell<Vec<(u64, Rc<[Real]>)>>,
-    /// `Policy::goal_velocity_contains` of each node once computed (0 not yet, 1 no, 2 yes): it
-    /// depends on the node only, and the searches towards every target score the same nodes.
+    /// `Policy::goal_velocity_contains` of each node once known ([`UNKNOWN`], [`NO`], [`YES`]):
+    /// it depends on the node only, and the searches towards every target score the same nodes.
+    /// The certification fills it where it decides (a cell or node whose margin exceeds its
+    /// radius by far more than round-off); the rest is computed when first scored.
     velocity: RefCell<Vec<u8>>,
+}
+
+/// What the certified marks of a policy's grid depend on (bits): the grid size, the speed ranges,
+/// the energy range, the minimum height and the gain and angle bounds. Policies with the same key
+/// (the same kind and level on any section and height) have the same touchdown-velocity set and
+/// the same goal box in `(yd*, s)`: their grids' nodes differ only by the round-off of
+/// `s = sqrt(2 g (z* - z_v))`, far below the margin a certified mark keeps.
+pub(crate) type MarkKey = [u64; 13];
+
+/// The key of `policy`'s marks on an `n x n` grid.
+pub(crate) fn mark_key(policy: &Policy, n: usize) -> MarkKey {
+    let (v, o, e, u) = (
+        policy.speed_in(),
+        policy.speed_out(),
+        policy.energy(),
+        policy.controls(),
+    );
+    [
+        n as u64,
+        v.lo.to_bits(),
+        v.hi.to_bits(),
+        o.lo.to_bits(),
+        o.hi.to_bits(),
+        e.lo.to_bits(),
+        e.hi.to_bits(),
+        policy.min_height().to_bits(),
+        u.k.lo.to_bits(),
+        u.k.hi.to_bits(),
+        u.theta.lo.to_bits(),
+        u.theta.hi.to_bits(),
+        u64::from(policy.goal_box().is_some()),
+    ]
+}
+
+/// Certified marks and their prefix sums, shared by the grids of one [`MarkKey`].
+#[derive(Debug, Clone)]
+pub(crate) struct SharedMarks {
+    marks: Arc<[u8]>,
+    prefix: Arc<[u32]>,
+}
+
+impl SharedMarks {
+    /// The certified marks of `policy`'s grid (`None` without a goal box).
+    pub(crate) fn of(model: &Model, policy: &Policy, n: usize) -> Option<Self> {
+        let grid = GoalGrid::new(model, policy, n)?;
+        Some(Self {
+            marks: grid.velocity.into_inner().into(),
+            prefix: grid.prefix,
+        })
+    }
 }
 
 impl GoalGrid {
     /// The grid of `policy` with `n` nodes per axis, its marks certified by cells (see the module
-    /// docs): every feasible node is marked, and so are the nodes of small cells near the boundary
-    /// of the feasible set; `None` without a goal box.
+    /// docs): every feasible node is marked, and so are the nodes that the margin does not decide
+    /// (at the boundary of the feasible set, within 1e-9); `None` without a goal box.
     pub fn new(model: &Model, policy: &Policy, n: usize) -> Option<Self> {
         Self::with_marks(model, policy, n, true)
     }
 
-    /// The same grid, every node tested exactly: exactly the feasible nodes are marked.
-    pub fn exhaustive(model: &Model, policy: &Policy, n: usize) -> Option<Self> {
-        Self::with_marks(model, policy, n, false)
+    /// The grid of `policy` with the certified marks of a policy of the same [`MarkKey`].
+    pub(crate) fn with_shared(
+        model: &Model,
+        policy: &Policy,
+        n: usize,
+        shared: &SharedMarks,
+    ) -> Option<Self> {
+        let mut grid = Self::bare(policy, n)?;
+        grid.free_liftoff = free_liftoff(model, policy);
+        grid.prefix = Arc::clone(&shared.prefix);
+        grid.velocity = RefCell::new(shared.marks.to_vec());
+        Some(grid)
     }
 
-    fn with_marks(model: &Model, policy: &Policy, n: usize, certify: bool) -> Option<Self> {
+    /// The grid's nodes, no marks yet.
+    fn bare(policy: &Policy, n: usize) -> Option<Self> {
         let n = n.max(2);
         let b = policy.goal_box()?;
-        let mut grid = Self {
+        Some(Self {
             yd: b.yd,
             z: b.z,
             n,
@@ -172,11 +285,23 @@ impl GoalGrid {
             z_nodes: (0..n)
                 .map(|c| b.z.lerp((c as Real + 0.5) / n as Real))
                 .collect(),
-            prefix: Vec::new(),
+            free_liftoff: Interval::new(Real::NEG_INFINITY, Real::INFINITY),
+            prefix: Arc::from(Vec::new()),
             times: RefCell::new(Vec::new()),
-            velocity: RefCell::new(vec![0; n * n]),
-        };
-        let mut marks = vec![false; n * n];
+            velocity: RefCell::new(Vec::new()),
+        })
+    }
+
+    /// The same grid, every node tested exactly: exactly the feasible nodes are marked.
+    pub fn exhaustive(model: &Model, policy: &Policy, n: usize) -> Option<Self> {
+        Self::with_marks(model, policy, n, false)
+    }
+
+    fn with_marks(model: &Model, policy: &Policy, n: usize, certify: bool) -> Option<Self> {
+        let mut grid = Self::bare(policy, n)?;
+        grid.free_liftoff = free_liftoff(model, policy);
+        let n = grid.n;
+        let mut marks = vec![UNKNOWN; n * n];
         let all = Rect {
             a0: 0,
             a1: n,
@@ -188,7 +313,7 @@ impl GoalGrid {
         } else {
             for a in 0..n {
                 for c in 0..n {
-                    marks[a * n + c] = grid.exact_mark(model, policy, a, c);
+                    marks[a * n + c] = known(grid.exact_mark(model, policy, a, c));
                 }
             }
         }
@@ -200,11 +325,12 @@ impl GoalGrid {
             let above = &done[a * w + 1..(a + 1) * w];
             let mut running = 0u32;
             for ((out, &up), &mark) in rest[1..w].iter_mut().zip(above).zip(row) {
-                running += u32::from(mark);
+                running += u32::from(mark != NO);
                 *out = up + running;
             }
         }
-        grid.prefix = prefix;
+        grid.prefix = prefix.into();
+        grid.velocity = RefCell::new(marks);
         Some(grid)
     }
 
@@ -213,15 +339,13 @@ impl GoalGrid {
         policy.goal_velocity_contains(model, yd, z)
     }
 
-    /// Marks the nodes of `rect`: whole cells decided by the Lipschitz margin; a cell of at most
-    /// `LEAF x LEAF` nodes that the margin does not decide is marked whole as possibly feasible
-    /// (the exact test of every node scored comes later, in [`try_node`]).
-    fn certify(&self, model: &Model, policy: &Policy, rect: Rect, marks: &mut [bool]) {
-        const LEAF: usize = 4;
-        if rect.is_node() {
-            marks[rect.a0 * self.n + rect.c0] = self.exact_mark(model, policy, rect.a0, rect.c0);
-            return;
-        }
+    /// Marks the nodes of `rect` ([`NO`], [`YES`] or [`UNKNOWN`], possibly feasible): whole cells
+    /// decided by the Lipschitz margin; a node that the margin does not decide is left
+    /// [`UNKNOWN`] (the exact test of every node scored comes later, in [`try_node`]). A cell is
+    /// decided only when its margin exceeds its half diagonal by `SLACK` (1e-9, a million times
+    /// the round-off of the margin, of `Policy::goal_velocity_contains` and of the nodes' `s`
+    /// between policies of one [`MarkKey`]), so the exact test gives the mark at each of its nodes.
+    fn certify(&self, model: &Model, policy: &Policy, rect: Rect, marks: &mut [u8]) {
         let (yd, z) = self.hull(rect);
         let g = model.gravity();
         let drop_lo = z.lo - policy.surface_height();
@@ -244,8 +368,11 @@ impl GoalGrid {
         } else {
             None
         };
-        let small = rect.a1 - rect.a0 <= LEAF && rect.c1 - rect.c0 <= LEAF;
-        match decided.or(small.then_some(true)) {
+        let mark = match decided {
+            Some(inside) => Some(known(inside)),
+            None => rect.is_node().then_some(UNKNOWN),
+        };
+        match mark {
             Some(mark) => {
                 for a in rect.a0..rect.a1 {
                     marks[a * self.n + rect.c0..a * self.n + rect.c1].fill(mark);
@@ -273,12 +400,12 @@ impl GoalGrid {
         let index = a * self.n + c;
         let known = self.velocity.borrow().get(index).copied();
         let velocity = match known {
-            Some(2) => true,
-            Some(1) => false,
+            Some(YES) => true,
+            Some(NO) => false,
             _ => {
                 let inside = policy.goal_velocity_contains(model, x.yd, x.z);
                 if let Some(v) = self.velocity.borrow_mut().get_mut(index) {
-                    *v = 1 + u8::from(inside);
+                    *v = self::known(inside);
                 }
                 inside
             }
@@ -393,30 +520,39 @@ fn candidate(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Op
 /// If the score changes, `depth_bound` must stay an upper bound of it (the fast search prunes
 /// with that bound; the test against the reference catches a bound that is not one).
 pub fn try_node(model: &Model, from: &Policy, to: &Policy, yd: Real, z: Real) -> Option<Witness> {
-    try_node_with(model, from, to, yd, z, &mut |x| {
-        from.goal_contains(model, x)
-    })
+    let x = candidate(model, from, to, yd, z)?;
+    (to.domain_contains(model, &x) && from.goal_contains(model, &x))
+        .then(|| Witness {
+            state: x,
+            depth: hop_regions::handover_safety(model, from, to, &x),
+        })
+        .filter(|w| w.depth > 0.0)
 }
 
-/// [`try_node`] with the test `x in G_f(from)` given: `goal` must answer exactly
-/// `from.goal_contains(model, x)` (the fast search passes one that remembers the velocity part
-/// per node, [`GoalGrid::goal_contains_at`]).
+/// [`try_node`] with the test `x in G_f(from)` given, for the candidates that can be at least
+/// `floor` deep: `goal` must answer exactly `from.goal_contains(model, x)` (the fast search passes
+/// one that remembers the velocity part per node, [`GoalGrid::goal_contains_at`]). Returns what
+/// [`try_node`] returns when that is a witness at least `floor` deep, `None` otherwise (the
+/// searches pass the depth a node must reach to count; `Real::NEG_INFINITY` gives [`try_node`]).
 fn try_node_with(
     model: &Model,
     from: &Policy,
     to: &Policy,
     yd: Real,
     z: Real,
+    floor: Real,
     goal: &mut dyn FnMut(&Apex) -> bool,
 ) -> Option<Witness> {
     let x = candidate(model, from, to, yd, z)?;
     // A witness on the boundary of D(to) (depth 0, e.g. the slice yd* = 0 where a forward goal
     // set meets a backward domain) has no volume around it: no safe hand-over, no edge.
-    (to.domain_contains(model, &x) && goal(&x))
-        .then(|| Witness {
-            state: x,
-            depth: hop_regions::handover_safety(model, from, to, &x),
-        })
+    if !(to.domain_contains(model, &x) && goal(&x)) {
+        return None;
+    }
+    // Both arcs are free (the two tests checked them): the safety skips them, and its clearance
+    // stops where it cannot matter; the value is `handover_safety`'s bit for bit.
+    hop_regions::handover_safety_at_least(model, from, to, &x, floor)
+        .map(|depth| Witness { state: x, depth })
         .filter(|w| w.depth > 0.0)
 }
 
@@ -432,10 +568,13 @@ struct Bounds {
     min_height: Real,
     /// `j`'s energy range (grown by the slack).
     energy_near: Interval,
-    /// The allowed travel `yd* T(z*)`.
+    /// The allowed travel `yd* T(z*)` (into which the candidate's touchdown is computed).
     band: Interval,
-    /// The band grown by the slack.
+    /// The travel of a point whose liftoff's stance shift is free (within `band`), grown by the
+    /// slack: a node outside it fails the goal test.
     band_near: Interval,
+    /// The liftoff points of `liftoff` whose stance shift is free, grown by the slack.
+    lifts_near: Interval,
     /// `i`'s liftoff range.
     liftoff: Interval,
     /// The middle of `j`'s section.
@@ -491,13 +630,26 @@ fn max(a: Real, b: Real) -> Real {
 }
 
 impl Bounds {
-    fn new(model: &Model, from: &Policy, to: &Policy) -> Option<Self> {
+    /// The constants for the pair `from -> to`; `free` holds every liftoff point of `from` whose
+    /// stance shift is free ([`GoalGrid`]'s `free_liftoff`).
+    fn new(model: &Model, from: &Policy, to: &Policy, free: Interval) -> Option<Self> {
         let liftoff = from.liftoff_range()?;
         let section = to.section();
         let span = section.span();
         let energy = to.energy();
         let near = |i: Interval| Interval::new(i.lo - SLACK, i.hi + SLACK);
         let band = Interval::new(span.lo - liftoff.hi, span.hi - liftoff.lo);
+        // A point of the intersection lifts off at a point of `liftoff` whose stance shift is
+        // free and lands on the section: its travel lies in this narrower band (a necessary
+        // condition only: the candidate is still centred over the whole liftoff range).
+        let lifts = Interval::new(
+            liftoff.lo.max(free.lo) - SLACK,
+            liftoff.hi.min(free.hi) + SLACK,
+        );
+        if !(lifts.lo <= lifts.hi) {
+            return None;
+        }
+        let free_band = Interval::new(span.lo - lifts.hi, span.hi - lifts.lo);
         let speed_in = to.speed_in();
         let heights = Interval::new(to.min_height(), energy.hi.max(to.min_height()));
         Some(Self {
@@ -508,7 +660,8 @@ impl Bounds {
             min_height: to.min_height() - SLACK,
             energy_near: near(energy),
             band,
-            band_near: near(band),
+            band_near: near(free_band),
+            lifts_near: lifts,
             liftoff,
             section_mid: span.mid(),
             span,
@@ -571,6 +724,11 @@ impl Bounds {
             return None;
         }
         let touchdown = (self.touchdown(p_lo), self.touchdown(p_hi));
+        // The candidate lifts off at its touchdown less its travel (the touchdown is
+        // nondecreasing in the travel): a stance shift that is free needs a liftoff in `lifts`.
+        if touchdown.1 - p_lo < self.lifts_near.lo || touchdown.0 - p_hi > self.lifts_near.hi {
+            return None;
+        }
         depth_bound(self, (v_lo, v_hi), (h_lo, h_hi), (e_lo, e_hi), touchdown)
     }
 
@@ -593,7 +751,7 @@ impl Bounds {
 /// equivalent height in `R_E`, flight height, touchdown on the section, touchdown on the flat
 /// ground) at its best point of the range, the smallest of them, plus a round-off slack; `None`
 /// when it is not positive.
-#[inline]
+#[inline(always)]
 fn depth_bound(
     b: &Bounds,
     speed: (Real, Real),
@@ -617,6 +775,8 @@ fn depth_bound(
 struct Pending {
     bound: Real,
     rect: Rect,
+    /// Every node of `rect` is marked (its halves need no count).
+    full: bool,
 }
 
 /// `(w, index)` beats `best`: deeper, or as deep and earlier in index order.
@@ -634,19 +794,47 @@ pub fn witness(
     options: &SearchGrid,
     work: &mut PairWork,
 ) -> Option<Witness> {
+    witness_with(
+        model,
+        from,
+        to,
+        grid,
+        options,
+        work,
+        &mut Scratch::default(),
+    )
+}
+
+/// The buffers of the fast search, reused from pair to pair (no allocation per pair).
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    stack: Vec<Pending>,
+    candidates: Vec<(Real, usize, Real, Real)>,
+}
+
+/// [`witness`] with its buffers given.
+pub(crate) fn witness_with(
+    model: &Model,
+    from: &Policy,
+    to: &Policy,
+    grid: &GoalGrid,
+    options: &SearchGrid,
+    work: &mut PairWork,
+    scratch: &mut Scratch,
+) -> Option<Witness> {
     let Some(domain_box) = to.domain_box() else {
         work.rejected_closed_form = true;
         return None;
     };
     let top = (|| {
-        let bounds = Bounds::new(model, from, to)?;
+        let bounds = Bounds::new(model, from, to, grid.free_liftoff)?;
         let (a0, a1) = grid.index_range(grid.yd, domain_box.yd.intersect(&bounds.speed)?)?;
         let (c0, c1) = grid.index_range(grid.z, domain_box.z)?;
         let rect = Rect { a0, a1, c0, c1 };
         work.bounded += 1;
         let times = grid.travel_times(&bounds);
-        let bound = rect_bound(grid, &bounds, &times, rect)?;
-        Some((bounds, times, Pending { bound, rect }))
+        let (bound, full) = rect_bound_full(grid, &bounds, &times, rect, false)?;
+        Some((bounds, times, Pending { bound, rect, full }))
     })();
     let Some((bounds, times, top)) = top else {
         work.rejected_closed_form = true;
@@ -654,10 +842,11 @@ pub fn witness(
     };
     // Depth first, the more promising half first; a rectangle is dropped when its bound is
     // within the tolerance of the best node found so far.
-    let mut stack = Vec::with_capacity(64);
+    let stack = &mut scratch.stack;
+    stack.clear();
     stack.push(top);
     let mut best: Option<(Witness, usize)> = None;
-    while let Some(Pending { bound, rect }) = stack.pop() {
+    while let Some(Pending { bound, rect, full }) = stack.pop() {
         if best.is_some_and(|(b, _)| bound <= b.depth + DEPTH_TOLERANCE) {
             continue;
         }
@@ -670,7 +859,9 @@ pub fn witness(
             work.exact_tests += 1;
             let (a, c) = (rect.a0, rect.c0);
             let mut goal = |x: &Apex| grid.goal_contains_at(model, from, a, c, x);
-            if let Some(w) = try_node_with(model, from, to, yd, z, &mut goal) {
+            // A node below the best's depth cannot beat it (`beats`).
+            let floor = best.map_or(Real::NEG_INFINITY, |(b, _)| b.depth);
+            if let Some(w) = try_node_with(model, from, to, yd, z, floor, &mut goal) {
                 let index = a * grid.n + c;
                 if beats(&w, index, &best) {
                     best = Some((w, index));
@@ -678,10 +869,15 @@ pub fn witness(
             }
             continue;
         }
-        let [first, second] = rect.split().map(|half| {
-            work.bounded += 1;
-            rect_bound(grid, &bounds, &times, half).map(|bound| Pending { bound, rect: half })
-        });
+        let [h0, h1] = rect.split();
+        work.bounded += 2;
+        let pending = |half: Rect, (bound, full): (Real, bool)| Pending {
+            bound,
+            rect: half,
+            full,
+        };
+        let first = rect_bound_full(grid, &bounds, &times, h0, full).map(|b| pending(h0, b));
+        let second = rect_bound_full(grid, &bounds, &times, h1, full).map(|b| pending(h1, b));
         match (first, second) {
             (Some(x), Some(y)) if x.bound > y.bound => {
                 stack.push(y);
@@ -720,7 +916,8 @@ pub fn witness(
         &[]
     };
     let promising = |bound: Option<Real>| bound.filter(|&b| b > found.depth + DEPTH_TOLERANCE);
-    let mut candidates: Vec<(Real, usize, Real, Real)> = Vec::with_capacity(m * m);
+    let candidates = &mut scratch.candidates;
+    candidates.clear();
     let mut column = usize::MAX;
     let mut column_alive = true;
     for (index, (yd, z)) in refinement(grid, &found, options).enumerate() {
@@ -758,12 +955,15 @@ pub fn witness(
     }
     candidates.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     let mut top: Option<(Witness, usize)> = None;
-    for (bound, index, yd, z) in candidates {
+    for &(bound, index, yd, z) in candidates.iter() {
         if top.is_some_and(|(t, _)| bound <= t.depth + DEPTH_TOLERANCE) {
             break;
         }
         work.exact_tests += 1;
-        if let Some(w) = try_node(model, from, to, yd, z) {
+        // Only a point deeper than `found` and beating `top` counts.
+        let floor = top.map_or(found.depth, |(t, _)| t.depth.max(found.depth));
+        let mut goal = |x: &Apex| from.goal_contains(model, x);
+        if let Some(w) = try_node_with(model, from, to, yd, z, floor, &mut goal) {
             if w.depth > found.depth && beats(&w, index, &top) {
                 top = Some((w, index));
             }
@@ -773,13 +973,27 @@ pub fn witness(
 }
 
 /// The bound of a rectangle, `None` when it holds no velocity-feasible node or the closed forms
-/// exclude it.
-fn rect_bound(grid: &GoalGrid, bounds: &Bounds, times: &[Real], rect: Rect) -> Option<Real> {
-    if grid.count(rect) == 0 {
-        return None;
-    }
+/// exclude it, and whether every node of `rect` is marked (`full` says so already: a half of a
+/// full rectangle is full, no count needed).
+#[inline]
+fn rect_bound_full(
+    grid: &GoalGrid,
+    bounds: &Bounds,
+    times: &[Real],
+    rect: Rect,
+    full: bool,
+) -> Option<(Real, bool)> {
+    let full = full || {
+        let count = grid.count(rect) as usize;
+        if count == 0 {
+            return None;
+        }
+        count == (rect.a1 - rect.a0) * (rect.c1 - rect.c0)
+    };
     let (yd, z) = grid.hull(rect);
-    bounds.depth_bound_with(yd, z, (times[rect.c0], times[rect.c1 - 1]))
+    bounds
+        .depth_bound_with(yd, z, (times[rect.c0], times[rect.c1 - 1]))
+        .map(|bound| (bound, full))
 }
 
 /// The refinement's candidates around `found`: an `m x m` grid over the grid cell centred on it.
@@ -842,4 +1056,59 @@ pub fn witness_reference(
         }
     }
     Some(best)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hop_dynamics::Params;
+    use hop_regions::{GenerationParams, generate};
+
+    /// The marks certified on one policy of a key, given to every policy of the key, hold each
+    /// one's feasible nodes (none marked `NO` is feasible) and decide only what its exact test
+    /// says (a `YES` node is feasible), on the paper terrain with both envelopes.
+    #[test]
+    fn shared_marks_are_sound_for_every_policy_of_their_key() {
+        let model = Model::new(Params::default(), &hop_fixtures::paper_terrain());
+        let n = 32;
+        for params in [
+            GenerationParams::default(),
+            GenerationParams::paper_envelope(),
+        ] {
+            let policies = generate(&model, &params).unwrap().policies;
+            let mut shared: Vec<(MarkKey, SharedMarks)> = Vec::new();
+            let (mut grids, mut decided) = (0, 0);
+            for p in &policies {
+                let key = mark_key(p, n);
+                if !shared.iter().any(|(k, _)| *k == key) {
+                    if let Some(m) = SharedMarks::of(&model, p, n) {
+                        shared.push((key, m));
+                    }
+                }
+                let Some((_, marks)) = shared.iter().find(|(k, _)| *k == key) else {
+                    assert!(p.goal_box().is_none());
+                    continue;
+                };
+                let grid = GoalGrid::with_shared(&model, p, n, marks).unwrap();
+                grids += 1;
+                for a in 0..n {
+                    for c in 0..n {
+                        let (yd, z) = grid.node(a, c);
+                        let exact = p.goal_velocity_contains(&model, yd, z);
+                        let mark = marks.marks[a * n + c];
+                        assert!(mark != NO || !exact, "{} node {a} {c}", p.name());
+                        assert!(mark != YES || exact, "{} node {a} {c}", p.name());
+                        assert_eq!(grid.is_marked(a, c), mark != NO);
+                        decided += usize::from(mark != UNKNOWN);
+                    }
+                }
+            }
+            assert!(
+                shared.len() < grids / 10,
+                "{} keys for {grids} grids",
+                shared.len()
+            );
+            assert!(decided > grids * n * n * 9 / 10, "{decided} decided");
+        }
+    }
 }
