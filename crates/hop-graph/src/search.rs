@@ -27,7 +27,7 @@
 //! half diagonal (plus 1e-9, far above round-off); only those cells are subdivided, down to
 //! single nodes; a node the margin does not decide stays marked (possibly feasible: the exact test
 //! comes when it is scored). A decided node's mark answers the velocity part of the goal test.
-//! The marks depend on the policy only through its kind and level ([`MarkKey`]: the same
+//! The marks depend on the policy only through its kind and level (`MarkKey`: the same
 //! touchdown-velocity set and goal box in `(yd*, s)` on every section, the nodes differing by the
 //! round-off of `s` only, far inside the 1e-9): the graph certifies one policy per key and shares
 //! its marks with the others.

@@ -41,7 +41,7 @@ pub struct MappingSetup {
     /// Nothing is known but what was observed (`unknown_beyond`): commit only to hops whose
     /// descent, stance, ascent to the goal point and the descent after it (onto the policy the
     /// goal prepares) lie in observed terrain, when any holding instance has one
-    /// ([`MappingExecutive::hop_is_observed`]). The map elsewhere is a guess the planner plans
+    /// (`MappingExecutive::hop_is_observed`). The map elsewhere is a guess the planner plans
     /// over, never one the hopper lands on.
     pub observed_only: bool,
 }
