@@ -449,6 +449,7 @@ impl GoalGrid {
     }
 
     /// Number of velocity-feasible nodes in `rect`.
+    #[inline(always)]
     fn count(&self, r: Rect) -> u32 {
         let w = self.n + 1;
         self.prefix[r.a1 * w + r.c1] + self.prefix[r.a0 * w + r.c0]
@@ -691,7 +692,7 @@ impl Bounds {
     /// [`Bounds::depth_bound`] with the travel times at both ends of `z` given: each condition of
     /// [`try_node`] that does not involve the terrain, in interval arithmetic over the ranges, then
     /// [`depth_bound`].
-    #[inline]
+    #[inline(always)]
     fn depth_bound_with(&self, yd: Interval, z: Interval, times: (Real, Real)) -> Option<Real> {
         // yd* in both speed ranges.
         let (v_lo, v_hi) = (max(yd.lo, self.speed.lo), min(yd.hi, self.speed.hi));
@@ -975,7 +976,7 @@ pub(crate) fn witness_with(
 /// The bound of a rectangle, `None` when it holds no velocity-feasible node or the closed forms
 /// exclude it, and whether every node of `rect` is marked (`full` says so already: a half of a
 /// full rectangle is full, no count needed).
-#[inline]
+#[inline(always)]
 fn rect_bound_full(
     grid: &GoalGrid,
     bounds: &Bounds,
