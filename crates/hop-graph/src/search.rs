@@ -542,7 +542,7 @@ fn try_node_with(
     yd: Real,
     z: Real,
     floor: Real,
-    goal: &mut dyn FnMut(&Apex) -> bool,
+    mut goal: impl FnMut(&Apex) -> bool,
 ) -> Option<Witness> {
     let x = candidate(model, from, to, yd, z)?;
     // A witness on the boundary of D(to) (depth 0, e.g. the slice yd* = 0 where a forward goal
@@ -561,6 +561,8 @@ fn try_node_with(
 #[derive(Debug, Clone, Copy)]
 struct Bounds {
     g: Real,
+    /// `0.5 / g`.
+    inv_two_g: Real,
     from_surface: Real,
     to_surface: Real,
     /// `yd*` allowed by both sets (grown by the slack).
@@ -655,6 +657,7 @@ impl Bounds {
         let heights = Interval::new(to.min_height(), energy.hi.max(to.min_height()));
         Some(Self {
             g: model.gravity(),
+            inv_two_g: 0.5 / model.gravity(),
             from_surface: from.surface_height(),
             to_surface: to.surface_height(),
             speed: near(speed_in.intersect(&from.speed_out())?),
@@ -711,7 +714,7 @@ impl Bounds {
             let (a, b) = (yd.lo * yd.lo, yd.hi * yd.hi);
             (min(a, b), max(a, b))
         };
-        let inv_two_g = 0.5 / self.g;
+        let inv_two_g = self.inv_two_g;
         let (e_lo, e_hi) = (h_lo + sq_lo * inv_two_g, h_hi + sq_hi * inv_two_g);
         if e_hi < self.energy_near.lo || e_lo > self.energy_near.hi {
             return None;
@@ -859,10 +862,10 @@ pub(crate) fn witness_with(
             }
             work.exact_tests += 1;
             let (a, c) = (rect.a0, rect.c0);
-            let mut goal = |x: &Apex| grid.goal_contains_at(model, from, a, c, x);
+            let goal = |x: &Apex| grid.goal_contains_at(model, from, a, c, x);
             // A node below the best's depth cannot beat it (`beats`).
             let floor = best.map_or(Real::NEG_INFINITY, |(b, _)| b.depth);
-            if let Some(w) = try_node_with(model, from, to, yd, z, floor, &mut goal) {
+            if let Some(w) = try_node_with(model, from, to, yd, z, floor, goal) {
                 let index = a * grid.n + c;
                 if beats(&w, index, &best) {
                     best = Some((w, index));
@@ -963,8 +966,8 @@ pub(crate) fn witness_with(
         work.exact_tests += 1;
         // Only a point deeper than `found` and beating `top` counts.
         let floor = top.map_or(found.depth, |(t, _)| t.depth.max(found.depth));
-        let mut goal = |x: &Apex| from.goal_contains(model, x);
-        if let Some(w) = try_node_with(model, from, to, yd, z, floor, &mut goal) {
+        let goal = |x: &Apex| from.goal_contains(model, x);
+        if let Some(w) = try_node_with(model, from, to, yd, z, floor, goal) {
             if w.depth > found.depth && beats(&w, index, &top) {
                 top = Some((w, index));
             }
