@@ -614,6 +614,12 @@ impl Tent {
         }
     }
 
+    /// The value at `x` (`best_over(x, x)`, bit for bit).
+    #[inline(always)]
+    fn at(&self, x: Real) -> Real {
+        min(x - self.lo, self.hi - x) * self.scale
+    }
+
     /// The largest value over `[lo, hi]`: at the point of the range nearest the middle.
     #[inline]
     fn best_over(&self, lo: Real, hi: Real) -> Real {
@@ -736,6 +742,45 @@ impl Bounds {
             return None;
         }
         depth_bound(self, (v_lo, v_hi), (h_lo, h_hi), (e_lo, e_hi), touchdown)
+    }
+
+    /// [`Bounds::depth_bound_with`] of the single point `(yd, z)` with travel time `t`, bit for
+    /// bit: each interval is a point, so the four travel products, the two squares and the two
+    /// touchdowns are one each, and each tent's best point is the point itself
+    /// (`max(v, min(mid, v)) = v`).
+    #[inline(always)]
+    fn depth_bound_point(&self, yd: Real, z: Real, t: Real) -> Option<Real> {
+        let (v_lo, v_hi) = (max(yd, self.speed.lo), min(yd, self.speed.hi));
+        if !(v_lo <= v_hi) || !(z - self.from_surface > 0.0) {
+            return None;
+        }
+        let h = z - self.to_surface;
+        if h < self.min_height {
+            return None;
+        }
+        // `yd * yd` is `+0` at `yd = 0`, as the interval form's `0.0`.
+        let e = h + yd * yd * self.inv_two_g;
+        if e < self.energy_near.lo || e > self.energy_near.hi {
+            return None;
+        }
+        let p = yd * t;
+        if p < self.band_near.lo || p > self.band_near.hi {
+            return None;
+        }
+        let touchdown = self.touchdown(p);
+        let lift = touchdown - p;
+        if lift < self.lifts_near.lo || lift > self.lifts_near.hi {
+            return None;
+        }
+        let mut bound = min(0.5, self.landing_term.at(touchdown));
+        bound = min(bound, self.section_term.at(touchdown));
+        bound = min(bound, self.energy_term.at(e));
+        bound = min(bound, self.height_term.at(h));
+        if let Some(t) = &self.speed_term {
+            bound = min(bound, t.at(v_lo));
+        }
+        let bound = bound + SLACK;
+        (bound > 0.0).then_some(bound)
     }
 
     /// The candidate's touchdown point for the travel `p = yd* T(z*)` (clamped into the band):
@@ -950,11 +995,11 @@ pub(crate) fn witness_with(
             }
         }
         work.bounded += 1;
-        let (yd_range, z_range) = (Interval::new(yd, yd), Interval::new(z, z));
-        let bound = match row_times.get(row) {
-            Some(&t) => bounds.depth_bound_with(yd_range, z_range, (t, t)),
-            None => bounds.depth_bound(yd_range, z_range),
+        let t = match row_times.get(row) {
+            Some(&t) => t,
+            None => bounds.travel_time(z),
         };
+        let bound = bounds.depth_bound_point(yd, z, t);
         if let Some(bound) = promising(bound) {
             candidates.push((bound, index, yd, z));
         }
@@ -996,6 +1041,12 @@ fn rect_bound_full(
         }
         count == (rect.a1 - rect.a0) * (rect.c1 - rect.c0)
     };
+    if rect.is_node() {
+        let (yd, z) = grid.node(rect.a0, rect.c0);
+        return bounds
+            .depth_bound_point(yd, z, times[rect.c0])
+            .map(|bound| (bound, full));
+    }
     let (yd, z) = grid.hull(rect);
     bounds
         .depth_bound_with(yd, z, (times[rect.c0], times[rect.c1 - 1]))
@@ -1069,6 +1120,55 @@ mod tests {
     use super::*;
     use hop_dynamics::Params;
     use hop_regions::{GenerationParams, generate};
+
+    /// The point form of the rectangle bound is the interval form at a point, bit for bit (the
+    /// search's order, so its witnesses, depend on every bit of the bounds), over random points
+    /// of the target's domain box (and around it) for pairs of the paper terrain's policies.
+    #[test]
+    fn point_bound_is_the_interval_bound_at_a_point() {
+        use rand::{Rng, SeedableRng};
+        let model = Model::new(Params::default(), &hop_fixtures::paper_terrain());
+        let policies = generate(&model, &GenerationParams::paper_envelope())
+            .unwrap()
+            .policies;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let (mut compared, mut some) = (0, 0);
+        for _ in 0..400 {
+            // Targets a few sections ahead or behind (the policies are in section order), where
+            // most pairs have points in both sets.
+            let i = rng.random_range(0..policies.len());
+            let j = (i + rng.random_range(0..192)).saturating_sub(96);
+            let (from, to) = (&policies[i], &policies[j.min(policies.len() - 1)]);
+            // The points the search bounds: in `to`'s domain box (and a little around it).
+            let (Some(b), Some(grid)) = (to.domain_box(), GoalGrid::new(&model, from, 8)) else {
+                continue;
+            };
+            let Some(bounds) = Bounds::new(&model, from, to, grid.free_liftoff) else {
+                continue;
+            };
+            for _ in 0..200 {
+                let yd = b.yd.lerp(rng.random_range(-0.2..1.2));
+                let z = b.z.lerp(rng.random_range(-0.2..1.2));
+                let t = bounds.travel_time(z);
+                let point = bounds.depth_bound_point(yd, z, t);
+                let interval =
+                    bounds.depth_bound_with(Interval::new(yd, yd), Interval::new(z, z), (t, t));
+                assert_eq!(
+                    point.map(Real::to_bits),
+                    interval.map(Real::to_bits),
+                    "{} -> {} at yd* {yd} z* {z}",
+                    from.name(),
+                    to.name()
+                );
+                compared += 1;
+                some += usize::from(point.is_some());
+            }
+        }
+        assert!(
+            compared > 20_000 && some > 1_000,
+            "{compared} compared, {some} bounded"
+        );
+    }
 
     /// The marks certified on one policy of a key, given to every policy of the key, hold each
     /// one's feasible nodes (none marked `NO` is feasible) and decide only what its exact test
