@@ -449,6 +449,7 @@ impl GoalGrid {
     }
 
     /// Number of velocity-feasible nodes in `rect`.
+    #[inline(always)]
     fn count(&self, r: Rect) -> u32 {
         let w = self.n + 1;
         self.prefix[r.a1 * w + r.c1] + self.prefix[r.a0 * w + r.c0]
@@ -541,12 +542,14 @@ fn try_node_with(
     yd: Real,
     z: Real,
     floor: Real,
-    goal: &mut dyn FnMut(&Apex) -> bool,
+    mut goal: impl FnMut(&Apex) -> bool,
 ) -> Option<Witness> {
     let x = candidate(model, from, to, yd, z)?;
     // A witness on the boundary of D(to) (depth 0, e.g. the slice yd* = 0 where a forward goal
     // set meets a backward domain) has no volume around it: no safe hand-over, no edge.
-    if !(to.domain_contains(model, &x) && goal(&x)) {
+    // The goal test first: it fails on about half of the candidates that pass the domain's, the
+    // domain's on about one in six (the same answer in either order).
+    if !(goal(&x) && to.domain_contains(model, &x)) {
         return None;
     }
     // Both arcs are free (the two tests checked them): the safety skips them, and its clearance
@@ -560,6 +563,8 @@ fn try_node_with(
 #[derive(Debug, Clone, Copy)]
 struct Bounds {
     g: Real,
+    /// `0.5 / g`.
+    inv_two_g: Real,
     from_surface: Real,
     to_surface: Real,
     /// `yd*` allowed by both sets (grown by the slack).
@@ -609,6 +614,12 @@ impl Tent {
         }
     }
 
+    /// The value at `x` (`best_over(x, x)`, bit for bit).
+    #[inline(always)]
+    fn at(&self, x: Real) -> Real {
+        min(x - self.lo, self.hi - x) * self.scale
+    }
+
     /// The largest value over `[lo, hi]`: at the point of the range nearest the middle.
     #[inline]
     fn best_over(&self, lo: Real, hi: Real) -> Real {
@@ -654,6 +665,7 @@ impl Bounds {
         let heights = Interval::new(to.min_height(), energy.hi.max(to.min_height()));
         Some(Self {
             g: model.gravity(),
+            inv_two_g: 0.5 / model.gravity(),
             from_surface: from.surface_height(),
             to_surface: to.surface_height(),
             speed: near(speed_in.intersect(&from.speed_out())?),
@@ -691,7 +703,7 @@ impl Bounds {
     /// [`Bounds::depth_bound`] with the travel times at both ends of `z` given: each condition of
     /// [`try_node`] that does not involve the terrain, in interval arithmetic over the ranges, then
     /// [`depth_bound`].
-    #[inline]
+    #[inline(always)]
     fn depth_bound_with(&self, yd: Interval, z: Interval, times: (Real, Real)) -> Option<Real> {
         // yd* in both speed ranges.
         let (v_lo, v_hi) = (max(yd.lo, self.speed.lo), min(yd.hi, self.speed.hi));
@@ -710,7 +722,7 @@ impl Bounds {
             let (a, b) = (yd.lo * yd.lo, yd.hi * yd.hi);
             (min(a, b), max(a, b))
         };
-        let inv_two_g = 0.5 / self.g;
+        let inv_two_g = self.inv_two_g;
         let (e_lo, e_hi) = (h_lo + sq_lo * inv_two_g, h_hi + sq_hi * inv_two_g);
         if e_hi < self.energy_near.lo || e_lo > self.energy_near.hi {
             return None;
@@ -730,6 +742,45 @@ impl Bounds {
             return None;
         }
         depth_bound(self, (v_lo, v_hi), (h_lo, h_hi), (e_lo, e_hi), touchdown)
+    }
+
+    /// [`Bounds::depth_bound_with`] of the single point `(yd, z)` with travel time `t`, bit for
+    /// bit: each interval is a point, so the four travel products, the two squares and the two
+    /// touchdowns are one each, and each tent's best point is the point itself
+    /// (`max(v, min(mid, v)) = v`).
+    #[inline(always)]
+    fn depth_bound_point(&self, yd: Real, z: Real, t: Real) -> Option<Real> {
+        let (v_lo, v_hi) = (max(yd, self.speed.lo), min(yd, self.speed.hi));
+        if !(v_lo <= v_hi) || !(z - self.from_surface > 0.0) {
+            return None;
+        }
+        let h = z - self.to_surface;
+        if h < self.min_height {
+            return None;
+        }
+        // `yd * yd` is `+0` at `yd = 0`, as the interval form's `0.0`.
+        let e = h + yd * yd * self.inv_two_g;
+        if e < self.energy_near.lo || e > self.energy_near.hi {
+            return None;
+        }
+        let p = yd * t;
+        if p < self.band_near.lo || p > self.band_near.hi {
+            return None;
+        }
+        let touchdown = self.touchdown(p);
+        let lift = touchdown - p;
+        if lift < self.lifts_near.lo || lift > self.lifts_near.hi {
+            return None;
+        }
+        let mut bound = min(0.5, self.landing_term.at(touchdown));
+        bound = min(bound, self.section_term.at(touchdown));
+        bound = min(bound, self.energy_term.at(e));
+        bound = min(bound, self.height_term.at(h));
+        if let Some(t) = &self.speed_term {
+            bound = min(bound, t.at(v_lo));
+        }
+        let bound = bound + SLACK;
+        (bound > 0.0).then_some(bound)
     }
 
     /// The candidate's touchdown point for the travel `p = yd* T(z*)` (clamped into the band):
@@ -858,10 +909,10 @@ pub(crate) fn witness_with(
             }
             work.exact_tests += 1;
             let (a, c) = (rect.a0, rect.c0);
-            let mut goal = |x: &Apex| grid.goal_contains_at(model, from, a, c, x);
+            let goal = |x: &Apex| grid.goal_contains_at(model, from, a, c, x);
             // A node below the best's depth cannot beat it (`beats`).
             let floor = best.map_or(Real::NEG_INFINITY, |(b, _)| b.depth);
-            if let Some(w) = try_node_with(model, from, to, yd, z, floor, &mut goal) {
+            if let Some(w) = try_node_with(model, from, to, yd, z, floor, goal) {
                 let index = a * grid.n + c;
                 if beats(&w, index, &best) {
                     best = Some((w, index));
@@ -944,11 +995,11 @@ pub(crate) fn witness_with(
             }
         }
         work.bounded += 1;
-        let (yd_range, z_range) = (Interval::new(yd, yd), Interval::new(z, z));
-        let bound = match row_times.get(row) {
-            Some(&t) => bounds.depth_bound_with(yd_range, z_range, (t, t)),
-            None => bounds.depth_bound(yd_range, z_range),
+        let t = match row_times.get(row) {
+            Some(&t) => t,
+            None => bounds.travel_time(z),
         };
+        let bound = bounds.depth_bound_point(yd, z, t);
         if let Some(bound) = promising(bound) {
             candidates.push((bound, index, yd, z));
         }
@@ -962,8 +1013,8 @@ pub(crate) fn witness_with(
         work.exact_tests += 1;
         // Only a point deeper than `found` and beating `top` counts.
         let floor = top.map_or(found.depth, |(t, _)| t.depth.max(found.depth));
-        let mut goal = |x: &Apex| from.goal_contains(model, x);
-        if let Some(w) = try_node_with(model, from, to, yd, z, floor, &mut goal) {
+        let goal = |x: &Apex| from.goal_contains(model, x);
+        if let Some(w) = try_node_with(model, from, to, yd, z, floor, goal) {
             if w.depth > found.depth && beats(&w, index, &top) {
                 top = Some((w, index));
             }
@@ -975,7 +1026,7 @@ pub(crate) fn witness_with(
 /// The bound of a rectangle, `None` when it holds no velocity-feasible node or the closed forms
 /// exclude it, and whether every node of `rect` is marked (`full` says so already: a half of a
 /// full rectangle is full, no count needed).
-#[inline]
+#[inline(always)]
 fn rect_bound_full(
     grid: &GoalGrid,
     bounds: &Bounds,
@@ -990,6 +1041,12 @@ fn rect_bound_full(
         }
         count == (rect.a1 - rect.a0) * (rect.c1 - rect.c0)
     };
+    if rect.is_node() {
+        let (yd, z) = grid.node(rect.a0, rect.c0);
+        return bounds
+            .depth_bound_point(yd, z, times[rect.c0])
+            .map(|bound| (bound, full));
+    }
     let (yd, z) = grid.hull(rect);
     bounds
         .depth_bound_with(yd, z, (times[rect.c0], times[rect.c1 - 1]))
@@ -1063,6 +1120,55 @@ mod tests {
     use super::*;
     use hop_dynamics::Params;
     use hop_regions::{GenerationParams, generate};
+
+    /// The point form of the rectangle bound is the interval form at a point, bit for bit (the
+    /// search's order, so its witnesses, depend on every bit of the bounds), over random points
+    /// of the target's domain box (and around it) for pairs of the paper terrain's policies.
+    #[test]
+    fn point_bound_is_the_interval_bound_at_a_point() {
+        use rand::{Rng, SeedableRng};
+        let model = Model::new(Params::default(), &hop_fixtures::paper_terrain());
+        let policies = generate(&model, &GenerationParams::paper_envelope())
+            .unwrap()
+            .policies;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let (mut compared, mut some) = (0, 0);
+        for _ in 0..400 {
+            // Targets a few sections ahead or behind (the policies are in section order), where
+            // most pairs have points in both sets.
+            let i = rng.random_range(0..policies.len());
+            let j = (i + rng.random_range(0..192)).saturating_sub(96);
+            let (from, to) = (&policies[i], &policies[j.min(policies.len() - 1)]);
+            // The points the search bounds: in `to`'s domain box (and a little around it).
+            let (Some(b), Some(grid)) = (to.domain_box(), GoalGrid::new(&model, from, 8)) else {
+                continue;
+            };
+            let Some(bounds) = Bounds::new(&model, from, to, grid.free_liftoff) else {
+                continue;
+            };
+            for _ in 0..200 {
+                let yd = b.yd.lerp(rng.random_range(-0.2..1.2));
+                let z = b.z.lerp(rng.random_range(-0.2..1.2));
+                let t = bounds.travel_time(z);
+                let point = bounds.depth_bound_point(yd, z, t);
+                let interval =
+                    bounds.depth_bound_with(Interval::new(yd, yd), Interval::new(z, z), (t, t));
+                assert_eq!(
+                    point.map(Real::to_bits),
+                    interval.map(Real::to_bits),
+                    "{} -> {} at yd* {yd} z* {z}",
+                    from.name(),
+                    to.name()
+                );
+                compared += 1;
+                some += usize::from(point.is_some());
+            }
+        }
+        assert!(
+            compared > 20_000 && some > 1_000,
+            "{compared} compared, {some} bounded"
+        );
+    }
 
     /// The marks certified on one policy of a key, given to every policy of the key, hold each
     /// one's feasible nodes (none marked `NO` is feasible) and decide only what its exact test
