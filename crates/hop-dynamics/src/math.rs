@@ -16,3 +16,13 @@ pub type Matrix3 = glam::DMat3;
 pub fn all_finite(values: &[Real]) -> bool {
     values.iter().all(|v| v.is_finite())
 }
+
+/// A checksum of 64-bit words (FNV-1a): `h = (h ^ w) * 0x100000001b3` from `0xcbf29ce484222325`.
+///
+/// Fed with `f64::to_bits` of results, it compares two computations bit for bit in one number
+/// (the policy and graph checksums of `hop-regions` and `hop-graph`).
+pub fn bits_checksum(words: impl IntoIterator<Item = u64>) -> u64 {
+    words.into_iter().fold(0xcbf2_9ce4_8422_2325, |h, w| {
+        (h ^ w).wrapping_mul(0x0100_0000_01b3)
+    })
+}

@@ -29,18 +29,7 @@ fn main() {
     let t = Instant::now();
     let policies = generate(&model, &params).expect("generation").policies;
     let generated = t.elapsed().as_secs_f64();
-    // A checksum of the policies' boxes and exactness flags.
-    let policy_checksum = policies.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, p| {
-        let mut words = vec![p.id() as u64, u64::from(p.goal_is_exact())];
-        for b in [p.domain_box(), p.goal_box()].into_iter().flatten() {
-            for i in [b.y, b.z, b.yd] {
-                words.extend([i.lo.to_bits(), i.hi.to_bits()]);
-            }
-        }
-        words
-            .iter()
-            .fold(h, |h, &x| (h ^ x).wrapping_mul(0x0100_0000_01b3))
-    });
+    let policy_checksum = hop_regions::policies_checksum(&policies);
     println!(
         "{} policies generated in {:.1} ms (policy checksum {policy_checksum:016x})",
         policies.len(),
@@ -60,19 +49,8 @@ fn main() {
         build(&model, &policies, &options, &|| {})
     };
     let elapsed = t.elapsed().as_secs_f64();
-    // A checksum of every edge's bits: an optimisation that keeps it keeps the graph bit for bit.
-    let checksum = graph.edges().iter().fold(0xcbf2_9ce4_8422_2325u64, |h, e| {
-        [
-            e.from as u64,
-            e.to as u64,
-            e.witness.y.to_bits(),
-            e.witness.z.to_bits(),
-            e.witness.yd.to_bits(),
-            e.depth.to_bits(),
-        ]
-        .iter()
-        .fold(h, |h, &x| (h ^ x).wrapping_mul(0x0100_0000_01b3))
-    });
+    // Every edge's bits: an optimisation that keeps the checksum keeps the graph bit for bit.
+    let checksum = graph.checksum();
     println!(
         "{} policies, {} edges in {elapsed:.3} s (edge checksum {checksum:016x}): {:?}",
         policies.len(),

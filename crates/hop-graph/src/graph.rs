@@ -120,6 +120,22 @@ impl PreparesGraph {
         self.stats
     }
 
+    /// A checksum of every edge's ends and the bits of its witness and depth
+    /// ([`hop_dynamics::math::bits_checksum`], in `(from, to)` order): equal for two graphs that
+    /// agree bit for bit (an optimisation that keeps it keeps the graph).
+    pub fn checksum(&self) -> u64 {
+        hop_dynamics::math::bits_checksum(self.edges.iter().flat_map(|e| {
+            [
+                e.from as u64,
+                e.to as u64,
+                e.witness.y.to_bits(),
+                e.witness.z.to_bits(),
+                e.witness.yd.to_bits(),
+                e.depth.to_bits(),
+            ]
+        }))
+    }
+
     /// A petgraph view: node weights are policy ids, edge weights the edges.
     pub fn to_petgraph(&self) -> DiGraph<usize, Edge> {
         let mut g = DiGraph::with_capacity(self.policy_count, self.edges.len());

@@ -27,17 +27,7 @@ fn main() {
         .expect("generation")
         .policies;
     let elapsed = t.elapsed().as_secs_f64();
-    let checksum = policies.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, p| {
-        let mut words = vec![p.id() as u64, u64::from(p.goal_is_exact())];
-        for b in [p.domain_box(), p.goal_box()].into_iter().flatten() {
-            for i in [b.y, b.z, b.yd] {
-                words.extend([i.lo.to_bits(), i.hi.to_bits()]);
-            }
-        }
-        words
-            .iter()
-            .fold(h, |h, &x| (h ^ x).wrapping_mul(0x0100_0000_01b3))
-    });
+    let checksum = hop_regions::policies_checksum(&policies);
     println!(
         "{path}: {} policies generated in {:.1} ms (policy checksum {checksum:016x})",
         policies.len(),
@@ -53,18 +43,8 @@ fn main() {
     let t = Instant::now();
     let graph = hop_graph::build(&model, &policies, &options, &|| {});
     let elapsed = t.elapsed().as_secs_f64();
-    let checksum = graph.edges().iter().fold(0xcbf2_9ce4_8422_2325u64, |h, e| {
-        [
-            e.from as u64,
-            e.to as u64,
-            e.witness.y.to_bits(),
-            e.witness.z.to_bits(),
-            e.witness.yd.to_bits(),
-            e.depth.to_bits(),
-        ]
-        .iter()
-        .fold(h, |h, &x| (h ^ x).wrapping_mul(0x0100_0000_01b3))
-    });
+    // Every edge's bits: an optimisation that keeps the checksum keeps the graph bit for bit.
+    let checksum = graph.checksum();
     println!(
         "{path}: {} edges in {elapsed:.3} s on {threads} threads (edge checksum {checksum:016x})",
         graph.edges().len()

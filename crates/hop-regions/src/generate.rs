@@ -325,3 +325,19 @@ pub fn generate(model: &Model, params: &GenerationParams) -> Result<Generated> {
         skipped,
     })
 }
+
+/// A checksum of the policies' ids, exactness flags and the bits of their domain and goal boxes
+/// ([`hop_dynamics::math::bits_checksum`]): equal for two generations that agree bit for bit.
+pub fn policies_checksum(policies: &[Policy]) -> u64 {
+    hop_dynamics::math::bits_checksum(policies.iter().flat_map(|p| {
+        let boxes = [p.domain_box(), p.goal_box()]
+            .into_iter()
+            .flatten()
+            .flat_map(|b| [b.y, b.z, b.yd])
+            .flat_map(|i| [i.lo.to_bits(), i.hi.to_bits()]);
+        [p.id() as u64, u64::from(p.goal_is_exact())]
+            .into_iter()
+            .chain(boxes)
+            .collect::<Vec<u64>>()
+    }))
+}

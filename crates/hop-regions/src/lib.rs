@@ -34,7 +34,7 @@ pub use aabb::Aabb;
 pub use clearance::{CLEARANCE_SCALE, arc_clearance, handover_safety, handover_safety_at_least};
 pub use coverage::{CoverageGrid, GlobalDomain, SpeedCoverage, safe_landing_coverage};
 pub use error::{Error, Result};
-pub use generate::{Generated, MAX_POLICIES, Skipped, generate, sections};
+pub use generate::{Generated, MAX_POLICIES, Skipped, generate, policies_checksum, sections};
 pub use params::{GenerationParams, Kind, ShiftSign};
 pub use policy::{
     BOUND_SLACK, EDGE_MARGIN, Envelope, Model, Policy, PolicySpec, Section, model_step,

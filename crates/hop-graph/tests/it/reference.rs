@@ -243,3 +243,30 @@ fn the_velocity_margin_has_the_sign_of_the_test_and_is_1_lipschitz() {
         "the margin is not 1-Lipschitz: slope {worst}"
     );
 }
+
+#[test]
+fn the_checksum_tells_graphs_apart_by_one_bit() {
+    let w = small();
+    let edges = w.graph.edges().to_vec();
+    let same =
+        hop_graph::PreparesGraph::from_edges(w.policies.len(), edges.clone(), w.graph.stats());
+    assert_eq!(same.checksum(), w.graph.checksum());
+    // One ulp of one witness, the depth of another, or a dropped edge changes it.
+    let mut nudged = edges.clone();
+    nudged[edges.len() / 2].witness.yd =
+        f64::from_bits(nudged[edges.len() / 2].witness.yd.to_bits() + 1);
+    let mut deeper = edges.clone();
+    deeper[0].depth = f64::from_bits(deeper[0].depth.to_bits() + 1);
+    let dropped = edges[1..].to_vec();
+    for (what, changed) in [("witness", nudged), ("depth", deeper), ("dropped", dropped)] {
+        let g = hop_graph::PreparesGraph::from_edges(w.policies.len(), changed, w.graph.stats());
+        assert_ne!(g.checksum(), w.graph.checksum(), "{what}");
+    }
+    // Policies: the same generation gives the same checksum, one policy fewer another.
+    let checksum = hop_regions::policies_checksum(&w.policies);
+    assert_eq!(
+        checksum,
+        hop_regions::policies_checksum(&w.policies.clone())
+    );
+    assert_ne!(checksum, hop_regions::policies_checksum(&w.policies[1..]));
+}
