@@ -346,7 +346,8 @@ fn domain_key(p: &Policy) -> DomainKey {
 }
 
 /// The edges from every policy of `sources` to those of `targets`, in parallel over the sources,
-/// with the counts; `progress` is called once per source done.
+/// sorted by `(from, to)` (sources in id order, each source's edges by target), with the counts;
+/// `progress` is called once per source done.
 pub(crate) fn edges_over(
     model: &Model,
     policies: &[Policy],
@@ -402,6 +403,11 @@ pub(crate) fn edges_over(
         stats = stats.add(&s);
         edges.extend(e);
     }
+    debug_assert!(
+        edges
+            .windows(2)
+            .all(|w| (w[0].from, w[0].to) < (w[1].from, w[1].to))
+    );
     (edges, stats)
 }
 

@@ -29,7 +29,7 @@ pub fn edges_between_with_stats(
     targets: &[usize],
     options: &GraphOptions,
 ) -> (Vec<Edge>, GraphStats) {
-    let (mut edges, stats) = edges_over(
+    edges_over(
         model,
         policies,
         sources,
@@ -37,9 +37,7 @@ pub fn edges_between_with_stats(
         options,
         Method::Fast,
         &|| {},
-    );
-    edges.sort_by_key(|e| (e.from, e.to));
-    (edges, stats)
+    )
 }
 
 /// The same edges by the exhaustive reference search (see `build_reference`).
@@ -50,7 +48,7 @@ pub fn reference_edges_between(
     targets: &[usize],
     options: &GraphOptions,
 ) -> Vec<Edge> {
-    let (mut edges, _) = edges_over(
+    edges_over(
         model,
         policies,
         sources,
@@ -58,7 +56,6 @@ pub fn reference_edges_between(
         options,
         Method::Reference,
         &|| {},
-    );
-    edges.sort_by_key(|e| (e.from, e.to));
-    edges
+    )
+    .0
 }

@@ -124,15 +124,14 @@ fn free_arc_clearance(model: &Model, y: Real, z: Real, yd: Real, z_end: Real, ca
             }
         }
     };
-    let mut right = first;
-    while let Some(piece) = pieces.get(right) {
+    let first = first.min(pieces.len());
+    for piece in &pieces[first..] {
         if best == 0.0 || piece.start - span_hi >= best {
             break;
         }
         visit(piece, &mut best);
-        right += 1;
     }
-    for piece in pieces[..first.min(pieces.len())].iter().rev() {
+    for piece in pieces[..first].iter().rev() {
         if best == 0.0 || span_lo - piece.end >= best {
             break;
         }

@@ -360,16 +360,30 @@ impl Terrain {
     ///
     /// Non-finite inputs or a gravity that is not finite and positive give `false`.
     pub fn arc_is_free(&self, y: Real, z: Real, yd: Real, z_end: Real, gravity: Real) -> bool {
+        if let Some(answer) = self.arc_answer_without_pieces(y, z, yd, z_end, gravity) {
+            return answer;
+        }
+        arc_is_free_over(&self.all, y, z, yd, z_end, gravity)
+    }
+
+    /// The answer of [`Terrain::arc_is_free`] that needs no walk over the pieces: `false` for
+    /// invalid input (`z < z_end`, non-finite values, a gravity that is not finite and positive),
+    /// the height under a vertical drop (`yd = 0`); `None` when the pieces must be walked.
+    fn arc_answer_without_pieces(
+        &self,
+        y: Real,
+        z: Real,
+        yd: Real,
+        z_end: Real,
+        gravity: Real,
+    ) -> Option<bool> {
         if !(z >= z_end
             && hop_dynamics::math::all_finite(&[y, z, yd, z_end])
             && valid_gravity(gravity))
         {
-            return false;
+            return Some(false);
         }
-        if yd == 0.0 {
-            return self.height_at(y) <= z_end;
-        }
-        arc_is_free_over(&self.all, y, z, yd, z_end, gravity)
+        (yd == 0.0).then(|| self.height_at(y) <= z_end)
     }
 
     /// The pieces near `[lo, hi]`, for many queries there (see [`Window::arc_is_free`]): a query
@@ -477,14 +491,11 @@ impl Window<'_> {
     /// Exactly [`Terrain::arc_is_free`]: over the window's pieces when the arc stays within
     /// `[lo, hi]` (every piece the arc passes over is one of them), over the whole map otherwise.
     pub fn arc_is_free(&self, y: Real, z: Real, yd: Real, z_end: Real, gravity: Real) -> bool {
-        if !(z >= z_end
-            && hop_dynamics::math::all_finite(&[y, z, yd, z_end])
-            && valid_gravity(gravity))
+        if let Some(answer) = self
+            .terrain
+            .arc_answer_without_pieces(y, z, yd, z_end, gravity)
         {
-            return false;
-        }
-        if yd == 0.0 {
-            return self.terrain.height_at(y) <= z_end;
+            return answer;
         }
         let t_end = (2.0 * (z - z_end) / gravity).sqrt();
         let y_end = y + yd * t_end;
