@@ -18,6 +18,14 @@ use crate::{Error, Result};
 /// The font family every text uses (registered with DejaVu Sans).
 pub(crate) const FONT: &str = "sans-serif";
 
+/// Font size of a title over `width` pixels: `max` px, smaller for a long title so that it fits
+/// (an average glyph of the sans-serif font is about 0.55 em wide), never under 11 px.
+pub(crate) fn caption_size(title: &str, width: u32, max: u32) -> u32 {
+    let chars = title.chars().count().max(1) as Real;
+    let fitting = (width as Real - 24.0) / (0.55 * chars);
+    (fitting.floor() as u32).clamp(11, max.max(11))
+}
+
 /// Registers DejaVu Sans as plotters' `sans-serif` family, once (other styles fall back to it).
 pub(crate) fn ensure_fonts() -> Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
@@ -517,5 +525,27 @@ pub(crate) fn ground_range(t: &Terrain) -> (Real, Real) {
         (lo, hi)
     } else {
         t.height_range()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::caption_size;
+
+    #[test]
+    fn long_titles_get_a_smaller_font_that_fits() {
+        let width = 1300;
+        assert_eq!(caption_size("fig9: a short title", width, 24), 24);
+        assert_eq!(caption_size("fig9: a short title", width, 22), 22);
+        for chars in [100, 150, 200] {
+            let title = "x".repeat(chars);
+            let size = caption_size(&title, width, 24);
+            assert!(size < 24, "{chars} chars: {size}");
+            assert!(
+                0.55 * size as f64 * chars as f64 <= width as f64,
+                "{chars} chars overflow"
+            );
+        }
+        assert_eq!(caption_size(&"x".repeat(10_000), width, 24), 11);
     }
 }

@@ -3,7 +3,7 @@
 use hop_dynamics::Real;
 use plotters::prelude::*;
 
-use super::common::{BLUE, FONT, RED, ensure_fonts};
+use super::common::{BLUE, FONT, RED, caption_size, ensure_fonts};
 use crate::{Error, Result};
 
 /// Draws the empirical CDFs of `series` (label, residuals) over `log10(residual)`, with the
@@ -23,7 +23,7 @@ pub fn residual_figure(title: &str, series: &[(&str, &[Real])], tolerance: Real)
         let root = SVGBackend::with_string(&mut svg, (1000, 600)).into_drawing_area();
         root.fill(&WHITE).map_err(Error::draw)?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(title, (FONT, 22))
+            .caption(title, (FONT, caption_size(title, 1000, 22)))
             .margin(16)
             .x_label_area_size(50)
             .y_label_area_size(60)

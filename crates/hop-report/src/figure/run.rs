@@ -100,14 +100,6 @@ fn finite(v: Vector2) -> Option<(Real, Real)> {
     (v.x.is_finite() && v.y.is_finite()).then_some((v.x, v.y))
 }
 
-/// Font size of a title over `width` pixels: 24 px, smaller for a long title so that it fits
-/// (an average glyph of the sans-serif font is about 0.55 em wide), never under 11 px.
-fn caption_size(title: &str, width: u32) -> u32 {
-    let chars = title.chars().count().max(1) as Real;
-    let fitting = (width as Real - 24.0) / (0.55 * chars);
-    (fitting.floor() as u32).clamp(11, 24)
-}
-
 /// The visible rectangle: the map and everything drawn on it, with margins.
 fn view_of(fig: &RunFigure<'_>, l0: Real) -> View {
     let (e0, e1) = fig.actual.extent();
@@ -216,7 +208,10 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
         let mut chart = ChartBuilder::on(&plot_area)
             .caption(
                 &fig.title,
-                (FONT, caption_size(&fig.title, WIDTH - LEGEND_WIDTH)),
+                (
+                    FONT,
+                    common::caption_size(&fig.title, WIDTH - LEGEND_WIDTH, 24),
+                ),
             )
             .margin(12)
             .x_label_area_size(48)
@@ -401,25 +396,4 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
         root.present().map_err(Error::draw)?;
     }
     Ok(svg)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::caption_size;
-
-    #[test]
-    fn long_titles_get_a_smaller_font_that_fits() {
-        let width = 1300;
-        assert_eq!(caption_size("fig9: a short title", width), 24);
-        for chars in [100, 150, 200] {
-            let title = "x".repeat(chars);
-            let size = caption_size(&title, width);
-            assert!(size < 24, "{chars} chars: {size}");
-            assert!(
-                0.55 * size as f64 * chars as f64 <= width as f64,
-                "{chars} chars overflow"
-            );
-        }
-        assert_eq!(caption_size(&"x".repeat(10_000), width), 11);
-    }
 }

@@ -3,7 +3,7 @@
 use hop_dynamics::Real;
 use plotters::prelude::*;
 
-use super::common::{BLUE, FONT, PALETTE_EXTRA, RED, ensure_fonts};
+use super::common::{BLUE, FONT, PALETTE_EXTRA, RED, caption_size, ensure_fonts};
 use crate::{Error, Result};
 
 /// One curve of a sweep figure.
@@ -47,7 +47,7 @@ pub fn sweep_figure(fig: &SweepFigure) -> Result<String> {
         let root = SVGBackend::with_string(&mut svg, (960, 560)).into_drawing_area();
         root.fill(&WHITE).map_err(Error::draw)?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(&fig.title, (FONT, 22))
+            .caption(&fig.title, (FONT, caption_size(&fig.title, 960, 22)))
             .margin(14)
             .x_label_area_size(48)
             .y_label_area_size(62)
