@@ -87,8 +87,11 @@ pub struct PreparesGraph {
     policy_count: usize,
     /// Edges sorted by `(from, to)`.
     edges: Vec<Edge>,
-    /// For each policy, indices into `edges` of the edges that end at it.
-    incoming: Vec<Vec<usize>>,
+    /// Indices into `edges` of the edges that end at each policy, policy by policy: those of
+    /// policy `j` are `incoming[incoming_start[j]..incoming_start[j + 1]]`, in `edges` order.
+    incoming: Vec<usize>,
+    /// `policy_count + 1` offsets into `incoming`.
+    incoming_start: Vec<usize>,
     stats: GraphStats,
 }
 
@@ -107,11 +110,11 @@ impl PreparesGraph {
 
     /// The edges `j -> id`: the policies that can prepare `id`.
     pub fn preparing(&self, id: usize) -> impl Iterator<Item = &Edge> + '_ {
-        self.incoming
-            .get(id)
-            .into_iter()
-            .flatten()
-            .map(|&e| &self.edges[e])
+        let range = match (self.incoming_start.get(id), self.incoming_start.get(id + 1)) {
+            (Some(&lo), Some(&hi)) => lo..hi,
+            _ => 0..0,
+        };
+        self.incoming[range].iter().map(|&e| &self.edges[e])
     }
 
     /// Construction statistics.
@@ -148,11 +151,23 @@ impl PreparesGraph {
 
     /// Builds the graph from explicit edges (any order), for tests and tools.
     pub fn from_edges(policy_count: usize, mut edges: Vec<Edge>, stats: GraphStats) -> Self {
-        edges.sort_by_key(|e| (e.from, e.to));
-        let mut incoming = vec![Vec::new(); policy_count];
+        if !edges.is_sorted_by_key(|e| (e.from, e.to)) {
+            edges.sort_by_key(|e| (e.from, e.to));
+        }
+        // Counting sort of the edge indices by target.
+        let mut incoming_start = vec![0usize; policy_count + 1];
+        for e in edges.iter().filter(|e| e.to < policy_count) {
+            incoming_start[e.to + 1] += 1;
+        }
+        for j in 1..incoming_start.len() {
+            incoming_start[j] += incoming_start[j - 1];
+        }
+        let mut next = incoming_start.clone();
+        let mut incoming = vec![0usize; incoming_start[policy_count]];
         for (index, e) in edges.iter().enumerate() {
-            if let Some(list) = incoming.get_mut(e.to) {
-                list.push(index);
+            if e.to < policy_count {
+                incoming[next[e.to]] = index;
+                next[e.to] += 1;
             }
         }
         let stats = GraphStats {
@@ -163,6 +178,7 @@ impl PreparesGraph {
             policy_count,
             edges,
             incoming,
+            incoming_start,
             stats,
         }
     }
@@ -357,29 +373,105 @@ pub(crate) fn edges_over(
     method: Method,
     progress: &(dyn Fn() + Sync),
 ) -> (Vec<Edge>, GraphStats) {
-    let by_y = targets_by_y(policies, targets);
-    let mut sources: Vec<usize> = sources
-        .iter()
-        .copied()
-        .filter(|&i| i < policies.len())
-        .collect();
-    sources.sort_unstable();
-    sources.dedup();
-    // One pool for both stages: the shared marks, then the sources.
+    let mut cache = MarkCache::default();
+    edges_over_groups(
+        model,
+        policies,
+        &[PairGroup { sources, targets }],
+        options,
+        method,
+        &mut cache,
+        progress,
+    )
+}
+
+/// Sources to search against targets: one group of [`crate::edges_between_groups`].
+#[derive(Debug, Clone, Copy)]
+pub struct PairGroup<'a> {
+    /// Ids of the preparing policies.
+    pub sources: &'a [usize],
+    /// Ids of the policies they may prepare.
+    pub targets: &'a [usize],
+}
+
+/// The certified velocity marks of goal grids ([`crate::search::GoalGrid`]), kept between
+/// searches: an incremental repair certifies each kind and level once, not once per repair.
+///
+/// A policy's marks are a function of the model's parameters, the grid size and its kind and
+/// level (its speed, energy and control ranges), not of the terrain, so the cache stays valid across map
+/// changes; it empties itself when asked for another model's parameters. Any policy of a key
+/// gives marks that hold every feasible node of the others' grids, so the edges never depend on
+/// what the cache holds (only the work does).
+#[derive(Debug, Clone, Default)]
+pub struct MarkCache {
+    params: Option<hop_dynamics::Params>,
+    marks: HashMap<MarkKey, SharedMarks>,
+}
+
+impl MarkCache {
+    /// Keys certified so far.
+    pub fn len(&self) -> usize {
+        self.marks.len()
+    }
+
+    /// Whether nothing is certified yet.
+    pub fn is_empty(&self) -> bool {
+        self.marks.is_empty()
+    }
+}
+
+/// The edges of every group (each source of a group against that group's targets), in parallel
+/// over all the sources of all groups, sorted by `(from, to)`, with the counts (`pairs` counts
+/// `sources x targets` per group). The groups' pairs must be distinct. `cache` supplies and
+/// receives the certified marks.
+pub(crate) fn edges_over_groups(
+    model: &Model,
+    policies: &[Policy],
+    groups: &[PairGroup<'_>],
+    options: &GraphOptions,
+    method: Method,
+    cache: &mut MarkCache,
+    progress: &(dyn Fn() + Sync),
+) -> (Vec<Edge>, GraphStats) {
+    if cache.params != Some(*model.params()) {
+        cache.params = Some(*model.params());
+        cache.marks.clear();
+    }
+    let mut stats = GraphStats::default();
+    let mut by_ys = Vec::with_capacity(groups.len());
+    let mut jobs: Vec<(usize, usize)> = Vec::new();
+    for (g, group) in groups.iter().enumerate() {
+        let by_y = targets_by_y(policies, group.targets);
+        let mut sources: Vec<usize> = group
+            .sources
+            .iter()
+            .copied()
+            .filter(|&i| i < policies.len())
+            .collect();
+        sources.sort_unstable();
+        sources.dedup();
+        stats.pairs += sources.len() * by_y.len();
+        jobs.extend(sources.into_iter().map(|i| (g, i)));
+        by_ys.push(by_y);
+    }
+    let marks = &mut cache.marks;
+    // One pool for both stages: the missing marks, then the sources.
     let results: Vec<(Vec<Edge>, GraphStats)> = run(options.threads, || {
-        let marks = match method {
-            Method::Fast => shared_marks(model, policies, &sources, options),
-            Method::Reference => HashMap::new(),
-        };
-        let per_source = |&i: &usize| {
+        if method == Method::Fast {
+            let sources: Vec<usize> = jobs.iter().map(|&(_, i)| i).collect();
+            let missing = shared_marks(model, policies, &sources, options, marks);
+            marks.extend(missing);
+        }
+        let marks = &*marks;
+        let per_source = |&(g, i): &(usize, usize)| {
             let r = edges_from(
                 model,
                 policies,
-                &by_y,
+                &by_ys[g],
                 &policies[i],
                 options,
                 method,
-                &marks,
+                marks,
             );
             progress();
             r
@@ -387,21 +479,31 @@ pub(crate) fn edges_over(
         #[cfg(feature = "parallel")]
         {
             use rayon::prelude::*;
-            sources.par_iter().map(per_source).collect()
+            // One source per piece: the sources' costs differ by two orders of magnitude and
+            // come in runs (a section's policies, a group's), and a piece rayon has started is
+            // not split again, so longer pieces leave one thread waiting on another's run.
+            jobs.par_iter().with_max_len(1).map(per_source).collect()
         }
         #[cfg(not(feature = "parallel"))]
         {
-            sources.iter().map(per_source).collect()
+            jobs.iter().map(per_source).collect()
         }
     });
-    let mut stats = GraphStats {
-        pairs: sources.len() * by_y.len(),
-        ..GraphStats::default()
-    };
-    let mut edges = Vec::new();
-    for (e, s) in results {
-        stats = stats.add(&s);
-        edges.extend(e);
+    // Each job's edges leave its source, sorted by target: in source order (the sort is
+    // stable, so a source's jobs keep their group order), they are sorted unless a source is in
+    // two groups.
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by_key(|&k| jobs[k].1);
+    let mut results: Vec<Option<(Vec<Edge>, GraphStats)>> = results.into_iter().map(Some).collect();
+    let mut edges = Vec::with_capacity(results.iter().flatten().map(|(e, _)| e.len()).sum());
+    for k in order {
+        if let Some((e, s)) = results[k].take() {
+            stats = stats.add(&GraphStats { pairs: 0, ..s });
+            edges.extend(e);
+        }
+    }
+    if !edges.is_sorted_by_key(|e| (e.from, e.to)) {
+        edges.sort_unstable_by_key(|e| (e.from, e.to));
     }
     debug_assert!(
         edges
@@ -436,6 +538,36 @@ pub fn build_reference(
     build_with(model, policies, options, Method::Reference, progress)
 }
 
+/// [`build`], keeping the certified goal-grid marks in `cache` (those it lacks are certified
+/// and added): a later [`crate::edges_between_groups`] over the same model parameters, as in an
+/// incremental repair, then certifies nothing again. The same graph as [`build`].
+pub fn build_keeping_marks(
+    model: &Model,
+    policies: &[Policy],
+    options: &GraphOptions,
+    cache: &mut MarkCache,
+    progress: &(dyn Fn() + Sync),
+) -> PreparesGraph {
+    debug_assert!(policies.iter().enumerate().all(|(i, p)| p.id() == i));
+    let all: Vec<usize> = (0..policies.len()).collect();
+    let groups = [PairGroup {
+        sources: &all,
+        targets: &all,
+    }];
+    let (edges, mut stats) = edges_over_groups(
+        model,
+        policies,
+        &groups,
+        options,
+        Method::Fast,
+        cache,
+        progress,
+    );
+    stats.pairs = policies.len() * policies.len();
+    tracing::debug!(?stats, "prepares graph built");
+    PreparesGraph::from_edges(policies.len(), edges, stats)
+}
+
 fn build_with(
     model: &Model,
     policies: &[Policy],
@@ -443,6 +575,15 @@ fn build_with(
     method: Method,
     progress: &(dyn Fn() + Sync),
 ) -> PreparesGraph {
+    if method == Method::Fast {
+        return build_keeping_marks(
+            model,
+            policies,
+            options,
+            &mut MarkCache::default(),
+            progress,
+        );
+    }
     debug_assert!(policies.iter().enumerate().all(|(i, p)| p.id() == i));
     let all: Vec<usize> = (0..policies.len()).collect();
     let (edges, mut stats) = edges_over(model, policies, &all, &all, options, method, progress);
@@ -451,28 +592,29 @@ fn build_with(
     PreparesGraph::from_edges(policies.len(), edges, stats)
 }
 
-/// The certified velocity marks of the sources' grids, once per [`MarkKey`] (the same kind and
-/// level on every section): certified on the first source of each key (in id order), in parallel.
-/// Any policy of the key gives marks that hold every feasible node of the others' grids, so the
-/// edges never depend on which one was certified.
+/// The certified velocity marks of the sources' grids that `known` lacks, once per [`MarkKey`]
+/// (the same kind and level on every section): certified on the first source of each key (in
+/// the order given), in parallel. Any policy of the key gives marks that hold every feasible
+/// node of the others' grids, so the edges never depend on which one was certified.
 fn shared_marks(
     model: &Model,
     policies: &[Policy],
     sources: &[usize],
     options: &GraphOptions,
+    known: &HashMap<MarkKey, SharedMarks>,
 ) -> HashMap<MarkKey, SharedMarks> {
     let n = options.grid.nodes;
     let mut firsts: Vec<(MarkKey, usize)> = Vec::new();
     let mut seen = std::collections::HashSet::new();
     for &i in sources {
         let key = mark_key(&policies[i], n);
-        if policies[i].goal_box().is_some() && seen.insert(key) {
+        if policies[i].goal_box().is_some() && !known.contains_key(&key) && seen.insert(key) {
             firsts.push((key, i));
         }
     }
     let certify =
         |&(key, i): &(MarkKey, usize)| SharedMarks::of(model, &policies[i], n).map(|m| (key, m));
-    // On the caller's pool (`edges_over` runs this inside its `run`).
+    // On the caller's pool (`edges_over_groups` runs this inside its `run`).
     #[cfg(feature = "parallel")]
     let certified: Vec<Option<(MarkKey, SharedMarks)>> = {
         use rayon::prelude::*;

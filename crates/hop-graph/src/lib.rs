@@ -39,5 +39,10 @@ mod graph;
 pub mod search;
 mod subset;
 
-pub use graph::{Edge, GraphOptions, GraphStats, PreparesGraph, build, build_reference};
-pub use subset::{edges_between, edges_between_with_stats, reference_edges_between};
+pub use graph::{
+    Edge, GraphOptions, GraphStats, MarkCache, PairGroup, PreparesGraph, build,
+    build_keeping_marks, build_reference,
+};
+pub use subset::{
+    edges_between, edges_between_groups, edges_between_with_stats, reference_edges_between,
+};

@@ -3,7 +3,9 @@
 
 use hop_regions::{Model, Policy};
 
-use crate::graph::{Edge, GraphOptions, GraphStats, Method, edges_over};
+use crate::graph::{
+    Edge, GraphOptions, GraphStats, MarkCache, Method, PairGroup, edges_over, edges_over_groups,
+};
 
 /// The edges `i -> j` of the prepares graph for every `i` in `sources` and `j` in `targets`
 /// (ids into `policies`): exactly the edges `build` finds between them, sorted by `(from, to)`.
@@ -58,4 +60,27 @@ pub fn reference_edges_between(
         &|| {},
     )
     .0
+}
+
+/// The edges of several groups of pairs in one parallel search (each source of a group against
+/// that group's targets), sorted by `(from, to)`, with the counts: [`edges_between`] of every
+/// group, merged. The groups' pairs must be distinct. `cache` keeps the certified goal-grid
+/// marks between calls (a repair after each map change certifies each kind and level once);
+/// the edges do not depend on what it holds.
+pub fn edges_between_groups(
+    model: &Model,
+    policies: &[Policy],
+    groups: &[PairGroup<'_>],
+    options: &GraphOptions,
+    cache: &mut MarkCache,
+) -> (Vec<Edge>, GraphStats) {
+    edges_over_groups(
+        model,
+        policies,
+        groups,
+        options,
+        Method::Fast,
+        cache,
+        &|| {},
+    )
 }

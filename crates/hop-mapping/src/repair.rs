@@ -28,20 +28,25 @@
 //! on the target's section, the flight between is monotone in `y`, and the clearance counts only
 //! up to [`CLEARANCE_SCALE`]. So an old edge (or the absence of one) stands when
 //! - the source's goal side is bit for bit the old one (kept, or regenerated to the same),
-//! - the target's domain side is the old one and its flat ground did not move within two
-//!   section lengths ("reground"),
+//! - the target's domain side is the old one and, if its flat ground moved, the landing term of
+//!   the depth reads nothing of the move at any touchdown on the section (otherwise
+//!   "reground": `depth_may_change`),
 //! - no changed stretch higher than the lower of the two sections lies within
 //!   [`CLEARANCE_SCALE`] of the hull of the source's section and liftoff range and the target's
 //!   section;
 //!
-//! and every other pair is searched again ([`hop_graph::edges_between`]). The result equals a
-//! construction from scratch on the new map, edge for edge (tested).
+//! and every other pair is searched again, all groups in one parallel search
+//! ([`hop_graph::edges_between_groups`]) while the standing edges are copied, with the goal-grid
+//! marks the network keeps ([`Network::marks`]: they do not depend on the terrain). The result
+//! equals a construction from scratch on the new map, edge for edge (tested).
 
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
 use hop_dynamics::{Interval, Real};
-use hop_graph::{Edge, GraphOptions, GraphStats, PreparesGraph, edges_between_with_stats};
+use hop_graph::{
+    Edge, GraphOptions, GraphStats, MarkCache, PairGroup, PreparesGraph, edges_between_groups,
+};
 use hop_regions::{
     CLEARANCE_SCALE, Generated, GenerationParams, Kind, Model, Policy, Section, sections,
 };
@@ -62,17 +67,28 @@ pub struct Network {
     pub generated: Generated,
     /// The prepares graph.
     pub graph: PreparesGraph,
+    /// The witness search's certified goal-grid marks, kept for the next repair (they do not
+    /// depend on the terrain; empty is valid, only slower once).
+    pub marks: MarkCache,
 }
 
 impl Network {
     /// Generates the policies and builds the graph from scratch.
     pub fn build(model: Model, params: &GenerationParams, options: &GraphOptions) -> Result<Self> {
         let generated = hop_regions::generate(&model, params)?;
-        let graph = hop_graph::build(&model, &generated.policies, options, &|| {});
+        let mut marks = MarkCache::default();
+        let graph = hop_graph::build_keeping_marks(
+            &model,
+            &generated.policies,
+            options,
+            &mut marks,
+            &|| {},
+        );
         Ok(Self {
             model,
             generated,
             graph,
+            marks,
         })
     }
 }
@@ -211,16 +227,58 @@ pub fn reach(policy: &Policy, gravity: Real) -> Interval {
     Interval::new(r.lo - REACH_MARGIN, r.hi + REACH_MARGIN)
 }
 
-/// Whether the safety depth of a touchdown on `new` can differ from that on `old` (same span):
-/// its landing term `min(y - G.lo, G.hi - y) / (4 w)` is capped at `1/2`, so an end of the flat
-/// ground `G` that moved matters only when it was or is within `2 w` of the section.
+/// Whether the safety depth of a touchdown on `new` can differ from that on `old` (same span,
+/// perhaps another flat ground `G`).
+///
+/// The depth reads `G` only through the landing term `L(y) = min(1/2, f(y - G.lo), f(G.hi - y))`
+/// at the touchdown `y`, with `f(d) = d / (4 w)` (`Policy::safety_depth`) or `d * (1 / (4 w))`
+/// (the search's bounds), and every touchdown the search scores or bounds lies on the section's
+/// span. `f(y - G.lo)` is nondecreasing and `f(G.hi - y)` nonincreasing in `y`, in floating
+/// point too, so when only `G.lo` moved, `L` is the same function of `y` on both grounds if on
+/// each `f(lo - G.lo) >= min(1/2, f(G.hi - lo))` at the span's lower end `lo` (the moved end
+/// then decides nowhere on the span); the same mirrored when only `G.hi` moved; when both moved,
+/// if `L` is `1/2` over the whole span on both.
 fn depth_may_change(old: &Section, new: &Section) -> bool {
-    let w = new.span().width();
-    let near = 2.0 * w * (1.0 + 1e-9) + REACH_MARGIN;
-    let lo_matters = |g: &Interval| new.start - g.lo < near;
-    let hi_matters = |g: &Interval| g.hi - new.end < near;
-    (old.ground.lo != new.ground.lo && (lo_matters(&old.ground) || lo_matters(&new.ground)))
-        || (old.ground.hi != new.ground.hi && (hi_matters(&old.ground) || hi_matters(&new.ground)))
+    if old.ground == new.ground {
+        return false;
+    }
+    let span = new.span();
+    let width = 4.0 * span.width();
+    let scale = if width > 0.0 { 1.0 / width } else { 1.0 };
+    let (lo_moved, hi_moved) = (
+        old.ground.lo != new.ground.lo,
+        old.ground.hi != new.ground.hi,
+    );
+    let unread = |ground: &Interval, f: &dyn Fn(Real) -> Real| {
+        let (after_lo_at_lo, before_hi_at_lo) = (f(span.lo - ground.lo), f(ground.hi - span.lo));
+        let (after_lo_at_hi, before_hi_at_hi) = (f(span.hi - ground.lo), f(ground.hi - span.hi));
+        match (lo_moved, hi_moved) {
+            (true, false) => after_lo_at_lo >= before_hi_at_lo.min(0.5),
+            (false, true) => before_hi_at_hi >= after_lo_at_hi.min(0.5),
+            _ => after_lo_at_lo >= 0.5 && before_hi_at_hi >= 0.5,
+        }
+    };
+    let divided = |d: Real| d / width;
+    let multiplied = |d: Real| d * scale;
+    ![&old.ground, &new.ground]
+        .iter()
+        .all(|g| unread(g, &divided) && unread(g, &multiplied))
+}
+
+/// One policy of the new map, before the bookkeeping.
+enum Slot<'a> {
+    /// Kept without regeneration: its old id and section, renumbered onto the new section.
+    Kept {
+        old_id: usize,
+        old_section: &'a Section,
+        policy: Policy,
+    },
+    /// Generated again; with the old policy renumbered onto the new section when its
+    /// touchdown range is the same (its sides may come out as before).
+    Fresh {
+        policy: Policy,
+        previous: Option<(usize, &'a Section, Box<Policy>)>,
+    },
 }
 
 /// Repairs `old` (built with `params` and `options`) for the map `new_ground`.
@@ -247,90 +305,118 @@ pub fn repair(
 
     let old_by_key: HashMap<(u64, u64, u64), &Section> =
         old.generated.sections.iter().map(|s| (key(s), s)).collect();
-    let mut policies = Vec::with_capacity(new_sections.len() * per_section);
+    let levels = params.energy_levels.len();
+    // Every policy slot of the new map, classified (in parallel: the classification and the
+    // regeneration are independent per slot; the bookkeeping below is in slot order).
+    let slots: Vec<(&Section, Option<&Section>, usize, Kind, usize)> = new_sections
+        .iter()
+        .flat_map(|section| {
+            let old_section = old_by_key.get(&key(section)).copied();
+            Kind::ALL
+                .iter()
+                .flat_map(move |&k| (0..levels).map(move |l| (k, l)))
+                .enumerate()
+                .map(move |(offset, (kind, level))| (section, old_section, offset, kind, level))
+        })
+        .collect();
+    let classify = |new_id: usize| {
+        let (section, old_section, offset, kind, level) = slots[new_id];
+        let old_policy = old_section.and_then(|s| {
+            let old_id = s.index * per_section + offset;
+            let p = old.generated.policies.get(old_id)?;
+            debug_assert!(p.kind() == kind && p.level() == level);
+            Some((old_id, s, p))
+        });
+        let kept = old_policy.filter(|&(old_id, _, p)| {
+            let mut r = reach(p, gravity);
+            // A leaving policy left travel-signed for want of a goal is widened once the map
+            // gives the widened one a goal: what decides reads the widened policy's reach.
+            if params.may_widen(kind) && p.goal_box().is_none() {
+                let widened = Policy::new(
+                    &old.model,
+                    params.policy_spec(envelope, old_id, *p.section(), kind, level, true),
+                );
+                r = r.hull(&reach(&widened, gravity));
+            }
+            let touched = changed
+                .iter()
+                .any(|(span, high)| span.lo <= r.hi && span.hi >= r.lo && *high > section.height);
+            // A flat-ground end that moved onto or off the section's end moves the touchdown
+            // range (`Section::touchdown_range`, the edge margin), so the domain and the
+            // liftoff range change: regenerate it, edges in and out.
+            !touched && p.section().touchdown_range() == section.touchdown_range()
+        });
+        match kept {
+            Some((old_id, old_section, p)) => Slot::Kept {
+                old_id,
+                old_section,
+                policy: p.renumbered(new_id, *section),
+            },
+            None => Slot::Fresh {
+                policy: params.policy(&model, envelope, new_id, *section, kind, level),
+                // The old policy as it would be on this section: the searches of its edges
+                // read, of the source, the goal side of the policy and, of the target, the
+                // domain side (`same_source`, `same_target`); a side that came out bit for bit
+                // as before keeps its edges but where the terrain the pair's search reads
+                // changed (below). The old edges were searched with the old touchdown and
+                // liftoff ranges: the range must be the same.
+                previous: old_policy
+                    .filter(|(_, _, p)| p.section().touchdown_range() == section.touchdown_range())
+                    .map(|(old_id, s, p)| (old_id, s, Box::new(p.renumbered(new_id, *section)))),
+            },
+        }
+    };
+    #[cfg(feature = "parallel")]
+    let classified: Vec<Slot<'_>> = {
+        use rayon::prelude::*;
+        (0..slots.len()).into_par_iter().map(classify).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let classified: Vec<Slot<'_>> = (0..slots.len()).map(classify).collect();
+    let mut policies = Vec::with_capacity(classified.len());
     // Old id -> new id of kept policies; the new ids whose incoming or all edges are redone.
     let mut old_to_new: Vec<Option<usize>> = vec![None; old.generated.policies.len()];
     let (mut regenerated, mut reground) = (Vec::new(), Vec::new());
     let mut identical_regenerated = 0;
     let (mut redo_out_ids, mut redo_in_ids) = (Vec::new(), Vec::new());
-    for section in &new_sections {
-        let old_section = old_by_key.get(&key(section)).copied();
-        let first = policies.len();
-        for (offset, (kind, level)) in Kind::ALL
-            .iter()
-            .flat_map(|&k| (0..params.energy_levels.len()).map(move |l| (k, l)))
-            .enumerate()
-        {
-            let new_id = first + offset;
-            let kept = old_section.and_then(|s| {
-                let old_id = s.index * per_section + offset;
-                let p = old.generated.policies.get(old_id)?;
-                debug_assert!(p.kind() == kind && p.level() == level);
-                let mut r = reach(p, gravity);
-                // A leaving policy left travel-signed for want of a goal is widened once the map
-                // gives the widened one a goal: what decides reads the widened policy's reach.
-                if params.may_widen(kind) && p.goal_box().is_none() {
-                    let widened = Policy::new(
-                        &old.model,
-                        params.policy_spec(envelope, old_id, *p.section(), kind, level, true),
-                    );
-                    r = r.hull(&reach(&widened, gravity));
+    for (new_id, slot) in classified.into_iter().enumerate() {
+        let section = slots[new_id].0;
+        match slot {
+            Slot::Kept {
+                old_id,
+                old_section,
+                policy,
+            } => {
+                if depth_may_change(old_section, section) {
+                    reground.push(new_id);
                 }
-                let touched = changed.iter().any(|(span, high)| {
-                    span.lo <= r.hi && span.hi >= r.lo && *high > section.height
-                });
-                // A flat-ground end that moved onto or off the section's end moves the touchdown
-                // range (`Section::touchdown_range`, the edge margin), so the domain and the
-                // liftoff range change: regenerate it, edges in and out.
-                let same_range = p.section().touchdown_range() == section.touchdown_range();
-                (!touched && same_range).then_some((old_id, p))
-            });
-            match kept {
-                Some((old_id, p)) => {
-                    if depth_may_change(p.section(), section) {
-                        reground.push(new_id);
+                old_to_new[old_id] = Some(new_id);
+                policies.push(policy);
+            }
+            Slot::Fresh { policy, previous } => {
+                regenerated.push(new_id);
+                if let Some((old_id, old_section, p)) = previous {
+                    let (source, target) = (same_source(&p, &policy), same_target(&p, &policy));
+                    if source || target {
+                        old_to_new[old_id] = Some(new_id);
+                        if source && target {
+                            identical_regenerated += 1;
+                        }
+                        if target && depth_may_change(old_section, section) {
+                            reground.push(new_id);
+                        }
                     }
-                    old_to_new[old_id] = Some(new_id);
-                    policies.push(p.renumbered(new_id, *section));
-                }
-                None => {
-                    regenerated.push(new_id);
-                    let fresh = params.policy(&model, envelope, new_id, *section, kind, level);
-                    // The old policy as it would be on this section: the searches of its edges
-                    // read, of the source, the goal side of the policy and, of the target, the
-                    // domain side (`same_source`, `same_target`); a side that came out bit for
-                    // bit as before keeps its edges but where the terrain the pair's search
-                    // reads changed (below). The old edges were searched with the old touchdown
-                    // and liftoff ranges: the range must be the same.
-                    let previous = old_section.and_then(|s| {
-                        let old_id = s.index * per_section + offset;
-                        let p = old.generated.policies.get(old_id)?;
-                        (p.section().touchdown_range() == section.touchdown_range())
-                            .then(|| (old_id, s, p.renumbered(new_id, *section)))
-                    });
-                    if let Some((old_id, old_section, p)) = previous {
-                        let (source, target) = (same_source(&p, &fresh), same_target(&p, &fresh));
-                        if source || target {
-                            old_to_new[old_id] = Some(new_id);
-                            if source && target {
-                                identical_regenerated += 1;
-                            }
-                            if target && depth_may_change(old_section, section) {
-                                reground.push(new_id);
-                            }
-                        }
-                        if !source {
-                            redo_out_ids.push(new_id);
-                        }
-                        if !target {
-                            redo_in_ids.push(new_id);
-                        }
-                    } else {
+                    if !source {
                         redo_out_ids.push(new_id);
+                    }
+                    if !target {
                         redo_in_ids.push(new_id);
                     }
-                    policies.push(fresh);
+                } else {
+                    redo_out_ids.push(new_id);
+                    redo_in_ids.push(new_id);
                 }
+                policies.push(policy);
             }
         }
     }
@@ -347,10 +433,11 @@ pub fn repair(
     }
     let fresh: Vec<usize> = (0..n).filter(|&i| redo_out[i]).collect();
     let search_started = Instant::now();
+    let mut marks = old.marks.clone();
     // When most sources have a new goal side (a map mostly guessed wrong), the searches are a
     // construction from scratch: build it so (same edges, by the invariant above), in parallel.
     let (graph, edges_kept, edges_recomputed, pairs_searched) = if 2 * fresh.len() >= n {
-        let graph = hop_graph::build(&model, &policies, options, &|| {});
+        let graph = hop_graph::build_keeping_marks(&model, &policies, options, &mut marks, &|| {});
         let (found, searched) = (graph.edges().len(), graph.stats().searched);
         (graph, 0, found, searched)
     } else {
@@ -363,6 +450,7 @@ pub fn repair(
             &redo_in,
             &changed,
             options,
+            &mut marks,
         );
         let stats = GraphStats {
             pairs: n * n,
@@ -384,6 +472,7 @@ pub fn repair(
             skipped,
         },
         graph,
+        marks,
     };
     let stats = RepairStats {
         changed_spans: changed.len(),
@@ -413,6 +502,7 @@ fn splice(
     redo_in: &[bool],
     changed: &[(Interval, Real)],
     options: &GraphOptions,
+    marks: &mut MarkCache,
 ) -> (Vec<Edge>, usize, usize, usize) {
     let n = policies.len();
     // Between a source with its old goal side and a target with its old domain side the edge
@@ -431,19 +521,53 @@ fn splice(
             .iter()
             .any(|(c, high)| *high > low && c.lo <= hi && c.hi >= lo)
     };
-    let mut edges: Vec<Edge> = Vec::with_capacity(old.graph.edges().len());
-    for e in old.graph.edges() {
-        if let (Some(Some(from)), Some(Some(to))) = (old_to_new.get(e.from), old_to_new.get(e.to)) {
-            if !redo_out[*from] && !redo_in[*to] && !touched(*from, *to) {
-                edges.push(Edge {
+    // Which sources can have a touched pair at all. A pair's target has a domain box meeting the
+    // source's goal box in `y` (an edge's witness lies in both; the searched targets are picked
+    // so), so its section lies within `widest` of that goal box, `widest` the longest hull of a
+    // domain box's `y` range and its section: no change near the hull of the source's reads and
+    // that widened goal box, none touched.
+    let widest = policies
+        .iter()
+        .filter_map(|q| Some(q.domain_box()?.y.hull(&q.section().span()).width()))
+        .fold(0.0, Real::max);
+    let lowest = policies
+        .iter()
+        .map(|q| q.section().height)
+        .fold(Real::INFINITY, Real::min);
+    let may_touch: Vec<bool> = policies
+        .iter()
+        .zip(&reads)
+        .map(|(p, r)| {
+            let (Some(r), Some(goal)) = (r, p.goal_box()) else {
+                return false;
+            };
+            let lo = r.lo.min(goal.y.lo - widest) - PAIR_MARGIN;
+            let hi = r.hi.max(goal.y.hi + widest) + PAIR_MARGIN;
+            let low = p.section().height.min(lowest);
+            changed
+                .iter()
+                .any(|(c, high)| *high > low && c.lo <= hi && c.hi >= lo)
+        })
+        .collect();
+    let touched = |i: usize, j: usize| may_touch[i] && touched(i, j);
+    // The old edges that stand, copied while the searches run.
+    let kept_edges = || -> Vec<Edge> {
+        old.graph
+            .edges()
+            .iter()
+            .filter_map(|e| {
+                let (from, to) = (
+                    old_to_new.get(e.from)?.as_ref()?,
+                    old_to_new.get(e.to)?.as_ref()?,
+                );
+                (!redo_out[*from] && !redo_in[*to] && !touched(*from, *to)).then_some(Edge {
                     from: *from,
                     to: *to,
                     ..*e
-                });
-            }
-        }
-    }
-    let edges_kept = edges.len();
+                })
+            })
+            .collect()
+    };
     // The pairs to search. From a policy with new regions: every target. From the others: every
     // target whose incoming edges are redone, in one search over the sources whose goal box can
     // meet such a target's domain box; a source with touched pairs besides searches those and
@@ -453,37 +577,175 @@ fn splice(
     let redo_targets: Vec<usize> = (0..n).filter(|&j| redo_in[j]).collect();
     let by_y = y_sorted_domains(policies, &all);
     let redo_by_y = y_sorted_domains(policies, &redo_targets);
-    let mut into: Vec<usize> = Vec::new();
-    let mut alone: Vec<(usize, Vec<usize>)> = Vec::new();
-    for i in (0..n).filter(|&i| !redo_out[i]) {
-        let Some(goal) = policies[i].goal_box() else {
-            continue;
-        };
-        let extra = by_y.near(goal.y).any(|j| !redo_in[j] && touched(i, j));
-        if extra {
+    let pairs_of = |i: usize| -> Option<Pairs> {
+        let goal = policies[i].goal_box()?;
+        if redo_out[i] {
+            return None;
+        }
+        if may_touch[i] && by_y.near(goal.y).any(|j| !redo_in[j] && touched(i, j)) {
             let targets = by_y
                 .near(goal.y)
                 .filter(|&j| redo_in[j] || touched(i, j))
                 .collect();
-            alone.push((i, targets));
-        } else if redo_by_y.near(goal.y).next().is_some() {
-            into.push(i);
+            Some(Pairs::Alone(targets))
+        } else {
+            redo_by_y.near(goal.y).next().map(|_| Pairs::Into)
+        }
+    };
+    #[cfg(feature = "parallel")]
+    let pairs: Vec<Option<Pairs>> = {
+        use rayon::prelude::*;
+        (0..n).into_par_iter().map(pairs_of).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let pairs: Vec<Option<Pairs>> = (0..n).map(pairs_of).collect();
+    let mut into: Vec<usize> = Vec::new();
+    let mut alone: Vec<(usize, Vec<usize>)> = Vec::new();
+    for (i, p) in pairs.into_iter().enumerate() {
+        match p {
+            Some(Pairs::Into) => into.push(i),
+            Some(Pairs::Alone(targets)) => alone.push((i, targets)),
+            None => {}
         }
     }
-    let (mut fresh_edges, a) = edges_between_with_stats(model, policies, &fresh, &all, options);
-    let (e, b) = edges_between_with_stats(model, policies, &into, &redo_targets, options);
-    fresh_edges.extend(e);
-    let mut searched = a.searched + b.searched;
-    let single = GraphOptions {
-        threads: None,
-        ..*options
+    let mut groups = vec![
+        PairGroup {
+            sources: &fresh,
+            targets: &all,
+        },
+        PairGroup {
+            sources: &into,
+            targets: &redo_targets,
+        },
+    ];
+    groups.extend(alone.iter().map(|(i, targets)| PairGroup {
+        sources: std::slice::from_ref(i),
+        targets,
+    }));
+    let search = || edges_between_groups(model, policies, &groups, options, marks);
+    #[cfg(feature = "parallel")]
+    let (kept, (fresh_edges, stats)) = rayon::join(kept_edges, search);
+    #[cfg(not(feature = "parallel"))]
+    let (kept, (fresh_edges, stats)) = (kept_edges(), search());
+    let (edges_kept, found) = (kept.len(), fresh_edges.len());
+    (merged(kept, fresh_edges), edges_kept, found, stats.searched)
+}
+
+/// The searches a source with its old goal side needs.
+enum Pairs {
+    /// Towards the targets whose incoming edges are redone (with the other such sources).
+    Into,
+    /// Towards these targets (touched pairs besides), on its own.
+    Alone(Vec<usize>),
+}
+
+/// The edges of two lists sorted by `(from, to)`, in one list sorted so (the kept edges keep
+/// their order: new ids follow the sections, as the old ones did), merged in place from the
+/// back into `kept`'s allocation.
+fn merged(mut kept: Vec<Edge>, found: Vec<Edge>) -> Vec<Edge> {
+    let key = |e: &Edge| (e.from, e.to);
+    let k = kept.len();
+    let Some(&filler) = found.first() else {
+        return kept;
     };
-    for (i, targets) in &alone {
-        let (e, st) = edges_between_with_stats(model, policies, &[*i], targets, &single);
-        searched += st.searched;
-        fresh_edges.extend(e);
+    kept.resize(k + found.len(), filler);
+    // `kept[..i]` and `found[..j]` are still to place, the slots above `i + j` are placed.
+    let (mut i, mut j) = (k, found.len());
+    while j > 0 {
+        let slot = i + j - 1;
+        if i > 0 && key(&kept[i - 1]) > key(&found[j - 1]) {
+            kept[slot] = kept[i - 1];
+            i -= 1;
+        } else {
+            kept[slot] = found[j - 1];
+            j -= 1;
+        }
     }
-    let found = fresh_edges.len();
-    edges.extend(fresh_edges);
-    (edges, edges_kept, found, searched)
+    kept
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn section(start: Real, end: Real, ground: Interval) -> Section {
+        Section {
+            index: 0,
+            piece: 0,
+            start,
+            end,
+            height: 0.0,
+            ground,
+        }
+    }
+
+    /// The landing term of `Policy::safety_depth` and of the search's bounds at touchdown `y`,
+    /// capped as every depth caps it: `min(1/2, ..)`.
+    fn landing(s: &Section, y: Real) -> [Real; 2] {
+        let width = 4.0 * s.span().width();
+        let g = s.ground;
+        let divided = (y - g.lo).min(g.hi - y) / width;
+        let multiplied = (y - g.lo).min(g.hi - y) * (1.0 / width);
+        [divided.min(0.5), multiplied.min(0.5)]
+    }
+
+    #[test]
+    fn a_ground_change_said_not_to_matter_leaves_the_landing_term_unchanged() {
+        // Ends on a 5 cm lattice, so that they fall exactly two sections' widths away as often
+        // as not (the boundary case of the cap); every touchdown on the span, ends included.
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let lattice =
+            |rng: &mut ChaCha8Rng, lo: i32, hi: i32| 0.05 * rng.random_range(lo..=hi) as Real;
+        let (mut unchanged, mut changed) = (0, 0);
+        for _ in 0..20_000 {
+            let start = lattice(&mut rng, 10, 40);
+            let end = start + lattice(&mut rng, 1, 6);
+            let ground = |rng: &mut ChaCha8Rng| {
+                Interval::new(start - lattice(rng, 0, 30), end + lattice(rng, 0, 30))
+            };
+            let old = section(start, end, ground(&mut rng));
+            let mut new = section(start, end, ground(&mut rng));
+            match rng.random_range(0..3) {
+                0 => new.ground.hi = old.ground.hi,
+                1 => new.ground.lo = old.ground.lo,
+                _ => {}
+            }
+            if depth_may_change(&old, &new) {
+                changed += 1;
+                continue;
+            }
+            unchanged += 1;
+            for k in 0..=200 {
+                let y = if k == 200 {
+                    end
+                } else {
+                    start + (end - start) * k as Real / 200.0
+                };
+                assert_eq!(
+                    landing(&old, y).map(Real::to_bits),
+                    landing(&new, y).map(Real::to_bits),
+                    "y {y}: old {old:?} new {new:?}"
+                );
+            }
+        }
+        assert!(
+            unchanged > 2_000 && changed > 2_000,
+            "{unchanged} unchanged, {changed} changed"
+        );
+    }
+
+    #[test]
+    fn a_moved_ground_end_that_decides_somewhere_on_the_span_matters() {
+        // Section [1.25, 1.5] (w = 0.25): its ground starting at 0 gives a capped term, starting
+        // at 1.0 a term of 0.25 at the section's start; ending at 1.75 instead, the lower end
+        // never decides and the move does not matter.
+        let old = section(1.25, 1.5, Interval::new(0.0, 3.0));
+        let new = section(1.25, 1.5, Interval::new(1.0, 3.0));
+        assert!(depth_may_change(&old, &new));
+        let old = section(1.5, 1.75, Interval::new(0.0, 1.75));
+        let new = section(1.5, 1.75, Interval::new(1.0, 1.75));
+        assert!(!depth_may_change(&old, &new));
+    }
 }

@@ -114,6 +114,8 @@ pub struct Prepared {
     pub timings: Timings,
     /// The graph options it was built with (the mapping executive repairs with the same).
     pub graph_options: GraphOptions,
+    /// The graph search's certified goal-grid marks (the mapping executive's repairs reuse them).
+    pub marks: hop_graph::MarkCache,
 }
 
 /// The three simulated runs.
@@ -175,7 +177,14 @@ pub fn prepare(
     timings.generate = t.elapsed();
     tracing::info!(policies = generated.policies.len(), "policies generated");
     let t = Instant::now();
-    let graph = hop_graph::build(&model, &generated.policies, graph_options, progress);
+    let mut marks = hop_graph::MarkCache::default();
+    let graph = hop_graph::build_keeping_marks(
+        &model,
+        &generated.policies,
+        graph_options,
+        &mut marks,
+        progress,
+    );
     timings.graph = t.elapsed();
     tracing::info!(edges = graph.edges().len(), "prepares graph built");
     let t = Instant::now();
@@ -197,6 +206,7 @@ pub fn prepare(
         plan,
         timings,
         graph_options: *graph_options,
+        marks,
     })
 }
 
@@ -292,6 +302,7 @@ impl Prepared {
             model: self.model.clone(),
             generated: self.generated.clone(),
             graph: self.graph.clone(),
+            marks: self.marks.clone(),
         };
         let setup = MappingSetup {
             generation: s.generation.clone(),

@@ -2,7 +2,8 @@
 
 use hop_graph::search::{DEPTH_TOLERANCE, GoalGrid};
 use hop_graph::{
-    Edge, GraphOptions, build, build_reference, edges_between, reference_edges_between,
+    Edge, GraphOptions, MarkCache, PairGroup, build, build_keeping_marks, build_reference,
+    edges_between, edges_between_groups, reference_edges_between,
 };
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -176,6 +177,66 @@ fn edges_between_subsets_are_the_subsets_of_the_graph() {
                 .copied()
                 .collect();
             assert_eq!(edges, expected, "{name}: round {round}");
+        }
+    }
+}
+
+#[test]
+fn grouped_searches_with_a_mark_cache_are_the_subsets_of_the_graph() {
+    // Disjoint groups of pairs in one search, with a cache empty, filled by a build, or filled
+    // by an earlier grouped search: each group's edges are the graph's between its policies.
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for (name, w) in [("small", small()), ("random", random())] {
+        let n = w.policies.len();
+        let options = GraphOptions::default();
+        let mut warm = MarkCache::default();
+        let graph = build_keeping_marks(&w.model, &w.policies, &options, &mut warm, &|| {});
+        assert_eq!(
+            graph.edges(),
+            w.graph.edges(),
+            "{name}: build_keeping_marks"
+        );
+        assert!(!warm.is_empty(), "{name}: the build certified marks");
+        let mut reused = MarkCache::default();
+        for round in 0..4 {
+            let mut ids: Vec<usize> = (0..n).collect();
+            ids.shuffle(&mut rng);
+            let cut = rng.random_range(1..n / 2);
+            let (first, second) = ids.split_at(cut);
+            let (first, second) = (first.to_vec(), second[..second.len().min(n / 4)].to_vec());
+            let targets_a: Vec<usize> = (0..n).collect();
+            let mut targets_b = ids.clone();
+            targets_b.truncate(rng.random_range(1..n));
+            let groups = [
+                PairGroup {
+                    sources: &first,
+                    targets: &targets_a,
+                },
+                PairGroup {
+                    sources: &second,
+                    targets: &targets_b,
+                },
+            ];
+            let expected: Vec<Edge> = w
+                .graph
+                .edges()
+                .iter()
+                .filter(|e| {
+                    (first.contains(&e.from) && targets_a.contains(&e.to))
+                        || (second.contains(&e.from) && targets_b.contains(&e.to))
+                })
+                .copied()
+                .collect();
+            for (label, cache) in [
+                ("empty", &mut MarkCache::default()),
+                ("from the build", &mut warm.clone()),
+                ("reused", &mut reused),
+            ] {
+                let (edges, stats) =
+                    edges_between_groups(&w.model, &w.policies, &groups, &options, cache);
+                assert_eq!(edges, expected, "{name}: round {round}, cache {label}");
+                assert_eq!(stats.edges, edges.len(), "{name}: round {round}, {label}");
+            }
         }
     }
 }
