@@ -259,11 +259,12 @@ pub(crate) fn edges_from(
     let Some(grid) = grid else {
         return (out, stats);
     };
-    // The searched targets' answers, with their domain box's lower y end (the order of `near`).
-    let mut shared: Vec<(Real, DomainKey, Option<Witness>)> = Vec::new();
-    let mut scratch = Scratch::default();
     // Domain boxes sorted by their lower y end: only those near the goal box can overlap it.
     let near = by_y.near(goal_box.y.lo, goal_box.y.hi);
+    // The searched targets' answers, with their domain box's lower y end (the order of `near`).
+    let mut shared: Vec<(Real, DomainKey, Option<Witness>)> = Vec::with_capacity(near.len());
+    out.reserve(near.len());
+    let mut scratch = Scratch::default();
     for &(lo, hi, to) in near {
         if hi < goal_box.y.lo {
             continue;
