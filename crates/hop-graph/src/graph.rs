@@ -263,7 +263,6 @@ pub(crate) fn edges_from(
     let near = by_y.near(goal_box.y.lo, goal_box.y.hi);
     // The searched targets' answers, with their domain box's lower y end (the order of `near`).
     let mut shared: Vec<(Real, DomainKey, Option<Witness>)> = Vec::with_capacity(near.len());
-    out.reserve(near.len());
     let mut scratch = Scratch::default();
     for &(lo, hi, to) in near {
         if hi < goal_box.y.lo {
@@ -496,7 +495,9 @@ pub(crate) fn edges_over_groups(
     let mut order: Vec<usize> = (0..jobs.len()).collect();
     order.sort_by_key(|&k| jobs[k].1);
     let mut results: Vec<Option<(Vec<Edge>, GraphStats)>> = results.into_iter().map(Some).collect();
-    let mut edges = Vec::with_capacity(results.iter().flatten().map(|(e, _)| e.len()).sum());
+    // Grown as the sources' lists are freed (reserving the total at once would hold every edge
+    // twice at the peak).
+    let mut edges = Vec::new();
     for k in order {
         if let Some((e, s)) = results[k].take() {
             stats = stats.add(&GraphStats { pairs: 0, ..s });
