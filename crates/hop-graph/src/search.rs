@@ -102,6 +102,11 @@ pub struct PairWork {
 /// single points computed in another order).
 const SLACK: Real = 1e-9;
 
+/// Slack of the bound's liftoff point against the exact test's, in units of `EPSILON` times
+/// `1 +` the largest position involved: the two are the same point computed in another order
+/// (a clamp, a product and two sums each), a few units apart at most.
+const LIFT_ULPS: Real = 256.0;
+
 /// How much shallower than the deepest node of the grid the fast search's witness may be (before
 /// the refinement): the depth has plateaus (where the landing term binds, every centred candidate
 /// is as deep, up to round-off), on which the branch and bound stops at the first node found.
@@ -653,9 +658,22 @@ impl Bounds {
         // A point of the intersection lifts off at a point of `liftoff` whose stance shift is
         // free and lands on the section: its travel lies in this narrower band (a necessary
         // condition only: the candidate is still centred over the whole liftoff range).
+        // Grown by the round-off of a computed liftoff point only (`LIFT_ULPS` of the positions
+        // involved), not by `SLACK`: `free` ends `EDGE_MARGIN` = 1e-9 short of a higher piece,
+        // where the liftoff range often ends, and the candidates clamped onto that end have
+        // their stance shift blocked; grown by 1e-9 the bound let every one of them through to
+        // the exact test (a third of the exact scores at 960 policies, all failing).
+        let scale = 1.0
+            + liftoff
+                .lo
+                .abs()
+                .max(liftoff.hi.abs())
+                .max(span.lo.abs())
+                .max(span.hi.abs());
+        let lift_slack = LIFT_ULPS * Real::EPSILON * scale;
         let lifts = Interval::new(
-            liftoff.lo.max(free.lo) - SLACK,
-            liftoff.hi.min(free.hi) + SLACK,
+            liftoff.lo.max(free.lo) - lift_slack,
+            liftoff.hi.min(free.hi) + lift_slack,
         );
         if !(lifts.lo <= lifts.hi) {
             return None;
