@@ -142,7 +142,8 @@ impl Rect {
 /// (`Policy::goal_contains`: no piece higher than the policy's surface over the stretch from the
 /// section to `l`, [`EDGE_MARGIN`] beyond it): from the end of the nearest higher piece left of
 /// the section to the start of the nearest one right of it, each less the margin. The searches
-/// compare with it grown by `SLACK` (the round-off of a computed liftoff point is far below).
+/// compare with it grown by the round-off of a computed liftoff point only (`LIFT_ULPS`), far
+/// below the margin.
 fn free_liftoff(model: &Model, policy: &Policy) -> Interval {
     let section = policy.section();
     let (a, b) = (section.start, section.end);

@@ -237,7 +237,11 @@ pub fn reach(policy: &Policy, gravity: Real) -> Interval {
 /// point too, so when only `G.lo` moved, `L` is the same function of `y` on both grounds if on
 /// each `f(lo - G.lo) >= min(1/2, f(G.hi - lo))` at the span's lower end `lo` (the moved end
 /// then decides nowhere on the span); the same mirrored when only `G.hi` moved; when both moved,
-/// if `L` is `1/2` over the whole span on both.
+/// if `L` is `1/2` over the whole span on both. The bounds over a range of touchdowns `[t0, t1]`
+/// of the span evaluate the term at `clamp(G.mid, t0, t1)`, and `G.mid` moves with the end; but
+/// the term there is the same function of a point of the range, which is `t0` on both grounds
+/// unless the middle lies inside it, and then the term is `1/2` on both (checked by the test,
+/// bit for bit, for random ranges).
 fn depth_may_change(old: &Section, new: &Section) -> bool {
     if old.ground == new.ground {
         return false;
@@ -691,6 +695,22 @@ mod tests {
         [divided.min(0.5), multiplied.min(0.5)]
     }
 
+    /// The search's bound of the landing term over touchdowns in `[t0, t1]`: its tent at the
+    /// point of the range nearest the ground's middle, capped (`Tent::best_over`, `depth_bound`).
+    fn landing_over(s: &Section, t0: Real, t1: Real) -> Real {
+        let g = s.ground;
+        let scale = 1.0 / (4.0 * s.span().width());
+        let (min, max) = (
+            |a: Real, b: Real| if a < b { a } else { b },
+            |a: Real, b: Real| {
+                if a > b { a } else { b }
+            },
+        );
+        let x = max(t0, min(g.mid(), t1));
+        let tent = min(x - g.lo, g.hi - x) * scale;
+        min(0.5, tent)
+    }
+
     #[test]
     fn a_ground_change_said_not_to_matter_leaves_the_landing_term_unchanged() {
         // Ends on a 5 cm lattice, so that they fall exactly two sections' widths away as often
@@ -717,6 +737,18 @@ mod tests {
                 continue;
             }
             unchanged += 1;
+            for _ in 0..20 {
+                let (u, v) = (rng.random::<Real>(), rng.random::<Real>());
+                let (t0, t1) = (
+                    start + (end - start) * u.min(v),
+                    start + (end - start) * u.max(v),
+                );
+                assert_eq!(
+                    landing_over(&old, t0, t1).to_bits(),
+                    landing_over(&new, t0, t1).to_bits(),
+                    "[{t0}, {t1}]: old {old:?} new {new:?}"
+                );
+            }
             for k in 0..=200 {
                 let y = if k == 200 {
                     end
