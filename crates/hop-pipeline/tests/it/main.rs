@@ -327,6 +327,39 @@ fn every_repair_of_a_mapping_run_equals_a_rebuild() {
     }
 }
 
+/// The same on random maps: the map-error study's sensed maps (every ground piece off by
+/// `N(0, 0.1^2)`, a new map per seed), whose many small changes all over the map exercise every
+/// rule of the repair (regeneration by reach, reground flat-ground ends, touched pairs).
+#[test]
+fn every_repair_on_random_map_errors_equals_a_rebuild() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/map-error.ron");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let scenario = hop_scenario::load(&path.display().to_string(), &text).unwrap();
+    let mut repairs = 0;
+    for seed in 1..=3 {
+        let p =
+            hop_pipeline::prepare_seeded(scenario.clone(), seed, &GraphOptions::default(), &|| {})
+                .unwrap();
+        let s = &p.scenario;
+        let mut checked = Checked {
+            executive: p.mapping_executive().unwrap(),
+            generation: s.generation.clone(),
+            repairs: 0,
+        };
+        hop_sim::simulate_sensing(
+            &s.params,
+            &s.actual,
+            s.start,
+            &mut checked,
+            &s.disturbances,
+            &s.sim,
+            &s.sensing.sensor,
+        );
+        repairs += checked.repairs;
+    }
+    assert!(repairs >= 10, "only {repairs} repairs checked");
+}
+
 /// The smallest clearance (m) between the terrain and the flights the plan makes along the ideal
 /// run: from each selected policy to its instance's goal (ascent) and onto the prepared policy
 /// (descent).
