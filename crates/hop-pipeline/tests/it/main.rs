@@ -294,6 +294,27 @@ impl hop_sim::Controller for Checked {
     }
 }
 
+/// The mapping run of `p` with every repair checked against a rebuild: the run and the number
+/// of repairs checked.
+fn run_checked(p: &Prepared) -> (hop_sim::Run, usize) {
+    let s = &p.scenario;
+    let mut checked = Checked {
+        executive: p.mapping_executive().unwrap(),
+        generation: s.generation.clone(),
+        repairs: 0,
+    };
+    let run = hop_sim::simulate_sensing(
+        &s.params,
+        &s.actual,
+        s.start,
+        &mut checked,
+        &s.disturbances,
+        &s.sim,
+        &s.sensing.sensor,
+    );
+    (run, checked.repairs)
+}
+
 /// Every repair of a mapping run equals the network built from scratch on the map of that apex
 /// (sections, policies bit for bit, edges with their witnesses), on the scenarios whose map
 /// changes differ most: lower and higher ground, a missed hole and wall, unknown terrain.
@@ -301,21 +322,7 @@ impl hop_sim::Controller for Checked {
 fn every_repair_of_a_mapping_run_equals_a_rebuild() {
     for name in ["fig9-off-m20", "fig9-off-p30", "hidden", "fig7-horizon"] {
         let (p, runs) = scenario(name);
-        let s = &p.scenario;
-        let mut checked = Checked {
-            executive: p.mapping_executive().unwrap(),
-            generation: s.generation.clone(),
-            repairs: 0,
-        };
-        let run = hop_sim::simulate_sensing(
-            &s.params,
-            &s.actual,
-            s.start,
-            &mut checked,
-            &s.disturbances,
-            &s.sim,
-            &s.sensing.sensor,
-        );
+        let (run, checked) = run_checked(&p);
         let m = runs.mapping.unwrap();
         assert_eq!(
             run.outcome, m.run.outcome,
@@ -323,7 +330,7 @@ fn every_repair_of_a_mapping_run_equals_a_rebuild() {
         );
         let repairs = m.log.iter().filter(|h| h.map_changes > 0).count();
         assert!(repairs > 0, "{name}: no repair to check");
-        assert_eq!(checked.repairs, repairs, "{name}");
+        assert_eq!(checked, repairs, "{name}");
     }
 }
 
@@ -340,22 +347,7 @@ fn every_repair_on_random_map_errors_equals_a_rebuild() {
         let p =
             hop_pipeline::prepare_seeded(scenario.clone(), seed, &GraphOptions::default(), &|| {})
                 .unwrap();
-        let s = &p.scenario;
-        let mut checked = Checked {
-            executive: p.mapping_executive().unwrap(),
-            generation: s.generation.clone(),
-            repairs: 0,
-        };
-        hop_sim::simulate_sensing(
-            &s.params,
-            &s.actual,
-            s.start,
-            &mut checked,
-            &s.disturbances,
-            &s.sim,
-            &s.sensing.sensor,
-        );
-        repairs += checked.repairs;
+        repairs += run_checked(&p).1;
     }
     assert!(repairs >= 10, "only {repairs} repairs checked");
 }
