@@ -1,6 +1,6 @@
 //! Construction and storage of the prepares graph.
 
-use hop_dynamics::{Apex, Real};
+use hop_dynamics::{Apex, Interval, Real};
 use hop_regions::{Model, Policy};
 use petgraph::graph::DiGraph;
 
@@ -191,17 +191,51 @@ pub(crate) enum Method {
     Reference,
 }
 
-/// The domain boxes of targets sorted by their lower `y` end, `(y_lo, y_hi, id)`, and the widest
-/// box's extent in `y` (so that a source finds the boxes that can overlap its goal box by two
-/// binary searches, not by a scan of all targets).
-pub(crate) struct TargetsByY {
+/// Policies' domain boxes sorted by their lower `y` end, `(y_lo, y_hi, id)`, and the widest
+/// box's extent in `y`: the boxes that can meet a range in `y` are found by two binary searches,
+/// not by a scan of all of them (the graph's candidate targets of a source, a repair's).
+#[derive(Debug, Clone)]
+pub struct TargetsByY {
     boxes: Vec<(Real, Real, usize)>,
     max_width: Real,
 }
 
 impl TargetsByY {
-    pub(crate) fn len(&self) -> usize {
+    /// The domain boxes of the policies `ids` (those without a domain left out; an id out of
+    /// range or repeated counts once at most).
+    pub fn new(policies: &[Policy], ids: &[usize]) -> Self {
+        let mut boxes: Vec<(Real, Real, usize)> = ids
+            .iter()
+            .filter_map(|&id| {
+                let p = policies.get(id)?;
+                p.domain_box().map(|b| (b.y.lo, b.y.hi, id))
+            })
+            .collect();
+        boxes.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
+        boxes.dedup_by_key(|t| t.2);
+        let max_width = boxes
+            .iter()
+            .map(|&(lo, hi, _)| hi - lo)
+            .fold(0.0, Real::max);
+        Self { boxes, max_width }
+    }
+
+    /// Number of boxes.
+    pub fn len(&self) -> usize {
         self.boxes.len()
+    }
+
+    /// Whether there is no box.
+    pub fn is_empty(&self) -> bool {
+        self.boxes.is_empty()
+    }
+
+    /// The ids whose domain box meets `y` in `y`, in the boxes' order.
+    pub fn meeting(&self, y: Interval) -> impl Iterator<Item = usize> + '_ {
+        self.near(y.lo, y.hi)
+            .iter()
+            .filter(move |&&(_, hi, _)| hi >= y.lo)
+            .map(|&(_, _, id)| id)
     }
 
     /// The boxes whose `y` range can meet `[lo, hi]`: every box starting in
@@ -212,24 +246,6 @@ impl TargetsByY {
             .partition_point(|&(b, _, _)| b < lo - self.max_width);
         let end = self.boxes.partition_point(|&(b, _, _)| b <= hi);
         &self.boxes[start..end.max(start)]
-    }
-}
-
-/// The domain boxes of `targets`, sorted by their lower `y` end.
-pub(crate) fn targets_by_y(policies: &[Policy], targets: &[usize]) -> TargetsByY {
-    let mut by_y: Vec<(Real, Real, usize)> = targets
-        .iter()
-        .filter_map(|&id| {
-            let p = policies.get(id)?;
-            p.domain_box().map(|b| (b.y.lo, b.y.hi, id))
-        })
-        .collect();
-    by_y.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
-    by_y.dedup_by_key(|t| t.2);
-    let max_width = by_y.iter().map(|&(lo, hi, _)| hi - lo).fold(0.0, Real::max);
-    TargetsByY {
-        boxes: by_y,
-        max_width,
     }
 }
 
@@ -441,7 +457,7 @@ pub(crate) fn edges_over_groups(
     let mut by_ys = Vec::with_capacity(groups.len());
     let mut jobs: Vec<(usize, usize)> = Vec::new();
     for (g, group) in groups.iter().enumerate() {
-        let by_y = targets_by_y(policies, group.targets);
+        let by_y = TargetsByY::new(policies, group.targets);
         let mut sources: Vec<usize> = group
             .sources
             .iter()

@@ -40,7 +40,7 @@ pub mod search;
 mod subset;
 
 pub use graph::{
-    Edge, GraphOptions, GraphStats, MarkCache, PairGroup, PreparesGraph, build,
+    Edge, GraphOptions, GraphStats, MarkCache, PairGroup, PreparesGraph, TargetsByY, build,
     build_keeping_marks, build_reference,
 };
 pub use subset::{

@@ -45,7 +45,8 @@ use std::time::{Duration, Instant};
 
 use hop_dynamics::{Interval, Real};
 use hop_graph::{
-    Edge, GraphOptions, GraphStats, MarkCache, PairGroup, PreparesGraph, edges_between_groups,
+    Edge, GraphOptions, GraphStats, MarkCache, PairGroup, PreparesGraph, TargetsByY,
+    edges_between_groups,
 };
 use hop_regions::{
     CLEARANCE_SCALE, Generated, GenerationParams, Kind, Model, Policy, Section, sections,
@@ -136,43 +137,6 @@ fn source_reads(p: &Policy) -> Option<Interval> {
     p.goal_box()?;
     let liftoff = p.liftoff_range()?;
     Some(p.section().span().hull(&liftoff))
-}
-
-/// Domain boxes sorted by their lower `y` end, to find the targets whose box can meet a goal box.
-struct ByY {
-    boxes: Vec<(Real, Real, usize)>,
-    max_width: Real,
-}
-
-impl ByY {
-    /// The ids whose domain box meets `[y.lo, y.hi]` in `y`, by the boxes' lower ends.
-    fn near(&self, y: Interval) -> impl Iterator<Item = usize> + '_ {
-        let start = self
-            .boxes
-            .partition_point(|&(lo, _, _)| lo < y.lo - self.max_width);
-        let end = self.boxes.partition_point(|&(lo, _, _)| lo <= y.hi);
-        self.boxes[start..end.max(start)]
-            .iter()
-            .filter(move |&&(_, hi, _)| hi >= y.lo)
-            .map(|&(_, _, id)| id)
-    }
-}
-
-/// The domain boxes of `ids`, sorted by their lower `y` end.
-fn y_sorted_domains(policies: &[Policy], ids: &[usize]) -> ByY {
-    let mut boxes: Vec<(Real, Real, usize)> = ids
-        .iter()
-        .filter_map(|&id| {
-            let b = policies.get(id)?.domain_box()?;
-            Some((b.y.lo, b.y.hi, id))
-        })
-        .collect();
-    boxes.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
-    let max_width = boxes
-        .iter()
-        .map(|&(lo, hi, _)| hi - lo)
-        .fold(0.0, Real::max);
-    ByY { boxes, max_width }
 }
 
 /// What the search of an edge reads of its source policy besides the section's span and the
@@ -435,12 +399,11 @@ pub fn repair(
     for &i in redo_in_ids.iter().chain(&reground) {
         redo_in[i] = true;
     }
-    let fresh: Vec<usize> = (0..n).filter(|&i| redo_out[i]).collect();
     let search_started = Instant::now();
     let mut marks = old.marks.clone();
     // When most sources have a new goal side (a map mostly guessed wrong), the searches are a
     // construction from scratch: build it so (same edges, by the invariant above), in parallel.
-    let (graph, edges_kept, edges_recomputed, pairs_searched) = if 2 * fresh.len() >= n {
+    let (graph, edges_kept, edges_recomputed, pairs_searched) = if 2 * redo_out_ids.len() >= n {
         let graph = hop_graph::build_keeping_marks(&model, &policies, options, &mut marks, &|| {});
         let (found, searched) = (graph.edges().len(), graph.stats().searched);
         (graph, 0, found, searched)
@@ -579,21 +542,21 @@ fn splice(
     let all: Vec<usize> = (0..n).collect();
     let fresh: Vec<usize> = (0..n).filter(|&i| redo_out[i]).collect();
     let redo_targets: Vec<usize> = (0..n).filter(|&j| redo_in[j]).collect();
-    let by_y = y_sorted_domains(policies, &all);
-    let redo_by_y = y_sorted_domains(policies, &redo_targets);
+    let by_y = TargetsByY::new(policies, &all);
+    let redo_by_y = TargetsByY::new(policies, &redo_targets);
     let pairs_of = |i: usize| -> Option<Pairs> {
         let goal = policies[i].goal_box()?;
         if redo_out[i] {
             return None;
         }
-        if may_touch[i] && by_y.near(goal.y).any(|j| !redo_in[j] && touched(i, j)) {
+        if may_touch[i] && by_y.meeting(goal.y).any(|j| !redo_in[j] && touched(i, j)) {
             let targets = by_y
-                .near(goal.y)
+                .meeting(goal.y)
                 .filter(|&j| redo_in[j] || touched(i, j))
                 .collect();
             Some(Pairs::Alone(targets))
         } else {
-            redo_by_y.near(goal.y).next().map(|_| Pairs::Into)
+            redo_by_y.meeting(goal.y).next().map(|_| Pairs::Into)
         }
     };
     #[cfg(feature = "parallel")]
