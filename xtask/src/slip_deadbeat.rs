@@ -225,11 +225,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     for b in &banded {
         let g = &b.generation;
         crate::say!(
-            "banded: energy [{:.2}, {:.2}] speed [{:.2}, {:.2}]: k [{:.3}, {:.3}], theta [{:.3}, {:.3}], exit shift [{:.4}, {:.4}], stop shift [{:.4}, {:.4}], sections {:.4} m",
-            g.energy_levels[0].lo,
-            g.energy_levels[0].hi,
-            g.forward_speed.lo,
-            g.forward_speed.hi,
+            "banded: {}: k [{:.3}, {:.3}], theta [{:.3}, {:.3}], exit shift [{:.4}, {:.4}], stop shift [{:.4}, {:.4}], sections {:.4} m",
+            band(g),
             g.k.lo,
             g.k.hi,
             g.theta.lo,
@@ -267,11 +264,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if generations.len() > 1 {
             for ((g, _), (n, ok)) in generations.iter().zip(&m.by_generation) {
                 crate::say!(
-                    "  energy [{:.2}, {:.2}] speed [{:.2}, {:.2}]: {ok} of {n} solved ({:.1}%)",
-                    g.energy_levels[0].lo,
-                    g.energy_levels[0].hi,
-                    g.forward_speed.lo,
-                    g.forward_speed.hi,
+                    "  {}: {ok} of {n} solved ({:.1}%)",
+                    band(g),
                     100.0 * *ok as f64 / (*n).max(1) as f64
                 );
             }
@@ -340,4 +334,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "figure",
     )?;
     Ok(())
+}
+
+/// The energy level and forward-speed band of a banded generation, as printed.
+fn band(g: &GenerationParams) -> String {
+    format!(
+        "energy [{:.2}, {:.2}] speed [{:.2}, {:.2}]",
+        g.energy_levels[0].lo, g.energy_levels[0].hi, g.forward_speed.lo, g.forward_speed.hi
+    )
 }

@@ -545,7 +545,6 @@ pub fn slip_banded_generations(
     let edges: Vec<f64> = std::iter::once(0.0)
         .chain((0..bands).map(|i| first + (top - first) * i as f64 / (bands - 1).max(1) as f64))
         .collect();
-    let edges = if bands == 1 { vec![0.0, top] } else { edges };
     let g_acc = params.gravity();
     let mut out = Vec::new();
     for level in &g.energy_levels {

@@ -3,7 +3,7 @@
 use hop_dynamics::{Apex, Control, Real};
 use hop_slip::{SlipControl, SlipParams, hop};
 
-use crate::common::{params, slip};
+use crate::common::{params, secant, slip};
 
 #[test]
 fn the_apex_map_has_a_fixed_point_for_a_neutral_gait() {
@@ -17,17 +17,7 @@ fn the_apex_map_has_a_fixed_point_for_a_neutral_gait() {
         let h = hop(&p, &s, &start, &SlipControl::new(phi, k, k), ground, false).unwrap();
         h.apex.yd - start.yd
     };
-    let (mut a, mut b) = (0.05, 0.2);
-    let (mut fa, mut fb) = (speed_error(a), speed_error(b));
-    for _ in 0..50 {
-        if fb.abs() < 1e-14 {
-            break;
-        }
-        let c = b - fb * (b - a) / (fb - fa);
-        (a, fa) = (b, fb);
-        b = c;
-        fb = speed_error(b);
-    }
+    let b = secant(speed_error, 0.05, 0.2);
     let h = hop(&p, &s, &start, &SlipControl::new(b, k, k), ground, false).unwrap();
     assert!((h.apex.yd - start.yd).abs() < 1e-9, "yd {}", h.apex.yd);
     assert!((h.apex.z - start.z).abs() < 1e-9, "z {}", h.apex.z);

@@ -4,7 +4,7 @@ use hop_dynamics::{Apex, Params, Real, Vector2};
 use hop_slip::stance::{self, Polar};
 use hop_slip::{SlipControl, SlipParams, StanceFailure, hop};
 
-use crate::common::{free, params, slip, velocity};
+use crate::common::{free, params, secant, slip, velocity};
 
 #[test]
 fn energy_is_conserved_without_damping_and_with_equal_stiffness() {
@@ -57,18 +57,7 @@ fn asymmetry(p: &Params, s: &SlipParams, v: Vector2, phi: Real, k: Real) -> Real
 
 /// The neutral angle for touchdown velocity `v` by the secant method.
 fn neutral_angle(p: &Params, s: &SlipParams, v: Vector2, k: Real) -> Real {
-    let (mut a, mut b) = (0.05, 0.3);
-    let (mut fa, mut fb) = (asymmetry(p, s, v, a, k), asymmetry(p, s, v, b, k));
-    for _ in 0..50 {
-        if fb.abs() < 1e-14 {
-            break;
-        }
-        let c = b - fb * (b - a) / (fb - fa);
-        (a, fa) = (b, fb);
-        b = c;
-        fb = asymmetry(p, s, v, b, k);
-    }
-    b
+    secant(|phi| asymmetry(p, s, v, phi, k), 0.05, 0.3)
 }
 
 #[test]
