@@ -10,6 +10,20 @@
 //! stretch that lies within the tolerance of a neighbouring ground piece takes the neighbour's
 //! height, and neighbours of the same surface and height merge, so noise does not chop the map
 //! into steps of a millimetre.
+//!
+//! **On the prior's section lattice** ([`Map::on_lattice`], what the mapping executive uses):
+//! the prior's ground is cut at its foothold sections' ends into *cells*, one section each, and a
+//! cell no observation has changed stays a piece of its own, so its section, and every policy on
+//! it, stays bit for bit what it was. Without this, a correction merged with the guessed ground
+//! beside it, and a scan ending between two section ends, moved the start of the long guessed
+//! piece beyond it, re-cut every section there and made every repair a rebuild. So:
+//! - a scan's far end (away from the body) that falls inside an unchanged cell is pulled back
+//!   to the cell's start (the map takes the frontier cell whole at the next scan);
+//! - unchanged cells never merge, with each other or with a correction, except that a rest of a
+//!   changed cell shorter than `min_piece` joins the unchanged cell beside it of its height;
+//! - snapping applies to written ground only, comparing run lengths (a run: neighbours of the
+//!   same surface and height), so that a cell beside a correction counts as the whole ground it
+//!   belongs to, as the merged piece did.
 
 use hop_dynamics::{Interval, Real};
 use hop_sim::Observation;
@@ -56,6 +70,9 @@ pub struct Change {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Map {
     pieces: Vec<PieceSpec>,
+    /// Per piece: an unchanged cell of the prior's section lattice (always `false` off the
+    /// lattice, [`Map::new`]).
+    cells: Vec<bool>,
     terrain: Terrain,
     options: MapOptions,
     /// The stretches observed so far, sorted and disjoint.
@@ -65,12 +82,7 @@ pub struct Map {
 impl Map {
     /// The map of a prior terrain (gaps become explicit holes).
     pub fn new(prior: &Terrain, options: MapOptions) -> Result<Self> {
-        if !(options.tolerance.is_finite() && options.tolerance >= 0.0) {
-            return Err(Error::InvalidTolerance(options.tolerance));
-        }
-        if !(options.min_piece.is_finite() && options.min_piece >= 0.0) {
-            return Err(Error::InvalidTolerance(options.min_piece));
-        }
+        Self::validate(options)?;
         let pieces: Vec<PieceSpec> = prior
             .pieces()
             .iter()
@@ -83,10 +95,82 @@ impl Map {
             .collect();
         Ok(Self {
             terrain: prior.clone(),
+            cells: vec![false; pieces.len()],
             pieces,
             options,
             seen: Vec::new(),
         })
+    }
+
+    /// The map of a prior terrain kept on its section lattice (see the module docs): every ground
+    /// piece cut at the `cuts` strictly inside it (the ends of the prior's foothold sections),
+    /// each part an unchanged cell. The terrain has the same heights everywhere; the sections of
+    /// a cell are the prior's section over it, bit for bit (one section per cell when the cuts
+    /// are the sections' ends).
+    pub fn on_lattice(prior: &Terrain, cuts: &[Real], options: MapOptions) -> Result<Self> {
+        Self::validate(options)?;
+        let mut cuts: Vec<Real> = cuts.iter().copied().filter(|c| c.is_finite()).collect();
+        cuts.sort_by(Real::total_cmp);
+        cuts.dedup();
+        let mut pieces = Vec::with_capacity(prior.pieces().len() + cuts.len());
+        let mut cells = Vec::with_capacity(pieces.capacity());
+        for p in prior.pieces() {
+            let is_ground = p.surface == Surface::Ground;
+            let mut start = p.start;
+            if is_ground {
+                let first = cuts.partition_point(|&c| c <= p.start);
+                for &cut in cuts[first..].iter().take_while(|&&c| c < p.end) {
+                    pieces.push(PieceSpec::ground(start, cut, p.height));
+                    cells.push(true);
+                    start = cut;
+                }
+            }
+            pieces.push(PieceSpec {
+                start,
+                end: p.end,
+                height: p.height,
+                surface: p.surface,
+            });
+            cells.push(is_ground);
+        }
+        let terrain = Terrain::new(&pieces)?;
+        Ok(Self {
+            terrain,
+            pieces,
+            cells,
+            options,
+            seen: Vec::new(),
+        })
+    }
+
+    fn validate(options: MapOptions) -> Result<()> {
+        if !(options.tolerance.is_finite() && options.tolerance >= 0.0) {
+            return Err(Error::InvalidTolerance(options.tolerance));
+        }
+        if !(options.min_piece.is_finite() && options.min_piece >= 0.0) {
+            return Err(Error::InvalidTolerance(options.min_piece));
+        }
+        Ok(())
+    }
+
+    /// A scan's `span` with its far end (the one away from `origin`) pulled back to the end of
+    /// the unchanged cell it falls inside, if any; `None` when nothing is left. The near end, at
+    /// the body, stays: a rest of the cell there is handled as any rest (`write`).
+    fn whole_cells(&self, span: Interval, origin: Real) -> Option<Interval> {
+        let cell_at = |y: Real| {
+            let i = self.pieces.partition_point(|p| p.end <= y);
+            self.pieces
+                .get(i)
+                .filter(|p| self.cells[i] && p.start < y && y < p.end)
+        };
+        let forward = (origin - span.lo).abs() <= (span.hi - origin).abs();
+        let (mut lo, mut hi) = (span.lo, span.hi);
+        if forward {
+            hi = cell_at(hi).map_or(hi, |p| p.start);
+        } else {
+            lo = cell_at(lo).map_or(lo, |p| p.end);
+        }
+        (hi > lo).then(|| Interval::new(lo, hi))
     }
 
     /// `true` when `[a, b]` lies in what was observed (scans and touchdown footprints).
@@ -141,9 +225,22 @@ impl Map {
                 self.mark_seen(span);
                 vec![PieceSpec::ground(span.lo, span.hi, *height)]
             }
-            Observation::Scan { span, pieces } => {
-                self.mark_seen(*span);
-                pieces.clone()
+            Observation::Scan {
+                span,
+                origin,
+                pieces,
+            } => {
+                let Some(taken) = self.whole_cells(*span, *origin) else {
+                    return Vec::new();
+                };
+                self.mark_seen(taken);
+                pieces
+                    .iter()
+                    .filter_map(|p| {
+                        let (start, end) = (p.start.max(taken.lo), p.end.min(taken.hi));
+                        (end > start).then_some(PieceSpec { start, end, ..*p })
+                    })
+                    .collect()
             }
         };
         let mut changes = Vec::new();
@@ -172,22 +269,32 @@ impl Map {
             _ => true,
         };
         let mut out = Vec::with_capacity(self.pieces.len() + 2);
+        let mut cells = Vec::with_capacity(out.capacity());
         let mut changes = Vec::new();
         let min_piece = self.options.min_piece;
-        for p in &self.pieces {
+        let same = |a: &PieceSpec, b: Option<&PieceSpec>| {
+            b.is_some_and(|b| b.surface == a.surface && b.height == a.height)
+        };
+        for (i, p) in self.pieces.iter().enumerate() {
             let (mut a, mut b) = (p.start.max(lo), p.end.min(hi));
             if b - a <= SLIVER || !differs(p) {
                 out.push(*p);
+                cells.push(self.cells[i]);
                 continue;
             }
-            if a - p.start < min_piece {
+            // A short rest joins the correction; a rest of a cell only where its ground ends
+            // (otherwise it joins the neighbouring cell of its height, in `rebuild`).
+            let cell = self.cells[i];
+            let before = i.checked_sub(1).and_then(|j| self.pieces.get(j));
+            if a - p.start < min_piece && !(cell && same(p, before)) {
                 a = p.start;
             }
-            if p.end - b < min_piece {
+            if p.end - b < min_piece && !(cell && same(p, self.pieces.get(i + 1))) {
                 b = p.end;
             }
             if a - p.start > SLIVER {
                 out.push(PieceSpec { end: a, ..*p });
+                cells.push(false);
             }
             out.push(PieceSpec {
                 start: a,
@@ -195,6 +302,7 @@ impl Map {
                 height: seen.height,
                 surface: seen.surface,
             });
+            cells.push(false);
             changes.push(Change {
                 span: Interval::new(a, b),
                 before: p.height,
@@ -203,9 +311,11 @@ impl Map {
             });
             if p.end - b > SLIVER {
                 out.push(PieceSpec { start: b, ..*p });
+                cells.push(false);
             }
         }
         self.pieces = out;
+        self.cells = cells;
         changes
     }
 
@@ -215,7 +325,7 @@ impl Map {
         let tolerance = self.options.tolerance;
         let n = self.pieces.len();
         for i in 0..n {
-            if self.pieces[i].surface != Surface::Ground {
+            if self.pieces[i].surface != Surface::Ground || self.cells[i] {
                 continue;
             }
             for j in [i.wrapping_sub(1), i + 1] {
@@ -226,23 +336,54 @@ impl Map {
                 if nb.surface == Surface::Ground
                     && nb.height != here
                     && (nb.height - here).abs() <= tolerance
-                    && nb.end - nb.start >= self.pieces[i].end - self.pieces[i].start
+                    && self.run_length(j) >= self.run_length(i)
                 {
                     self.pieces[i].height = nb.height;
                 }
             }
         }
+        let min_piece = self.options.min_piece;
         let mut merged: Vec<PieceSpec> = Vec::with_capacity(n);
-        for p in &self.pieces {
-            match merged.last_mut() {
-                Some(m) if m.surface == p.surface && m.height == p.height => m.end = p.end,
-                _ => merged.push(*p),
+        let mut cells: Vec<bool> = Vec::with_capacity(n);
+        for (p, &cell) in self.pieces.iter().zip(&self.cells) {
+            if let (Some(m), Some(m_cell)) = (merged.last_mut(), cells.last_mut()) {
+                let short = |q: &PieceSpec| q.end - q.start < min_piece;
+                // Unchanged cells stay apart; a short rest joins the cell beside it.
+                let joins = match (*m_cell, cell) {
+                    (false, false) => true,
+                    (true, false) => short(p),
+                    (false, true) => short(m),
+                    (true, true) => false,
+                };
+                if joins && m.surface == p.surface && m.height == p.height {
+                    m.end = p.end;
+                    *m_cell = false;
+                    continue;
+                }
             }
+            merged.push(*p);
+            cells.push(cell);
         }
         self.pieces = merged;
+        self.cells = cells;
         if let Ok(t) = Terrain::new(&self.pieces) {
             self.terrain = t;
         }
+    }
+
+    /// The length of the run of pieces of piece `i`'s surface and height around it.
+    fn run_length(&self, i: usize) -> Real {
+        let p = self.pieces[i];
+        let same = |q: &PieceSpec| q.surface == p.surface && q.height == p.height;
+        let first = self.pieces[..i]
+            .iter()
+            .rposition(|q| !same(q))
+            .map_or(0, |j| j + 1);
+        let last = self.pieces[i + 1..]
+            .iter()
+            .position(|q| !same(q))
+            .map_or(self.pieces.len(), |j| i + 1 + j);
+        self.pieces[last - 1].end - self.pieces[first].start
     }
 }
 

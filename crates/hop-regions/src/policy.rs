@@ -53,12 +53,15 @@ pub struct Model {
 }
 
 impl Model {
-    /// The model of a hopper over the sensed ground (real heights; raised by `l0` here).
+    /// The model of a hopper over the sensed ground (real heights; raised by `l0` here). The
+    /// ground keeps its pieces (sections are cut per piece); the virtual terrain has equal
+    /// neighbours joined (`Terrain::joined`: the same geometry, fewer pieces for the flights'
+    /// tests to walk, as on a map kept on its section lattice).
     pub fn new(params: Params, sensed_ground: &Terrain) -> Self {
         Self {
             params,
             ground: sensed_ground.clone(),
-            surface: sensed_ground.raised(params.leg_length()),
+            surface: sensed_ground.joined().raised(params.leg_length()),
         }
     }
 

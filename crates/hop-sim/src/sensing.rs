@@ -44,6 +44,8 @@ pub enum Observation {
     Scan {
         /// The stretch scanned.
         span: Interval,
+        /// Where the scan was taken from: the end of `span` at the body (the apex's `y`).
+        origin: Real,
         /// The terrain seen, sorted, contiguous over `span`.
         pieces: Vec<PieceSpec>,
     },
@@ -76,6 +78,7 @@ pub(crate) fn touchdown(
 pub(crate) fn scan(
     actual: &Terrain,
     span: Interval,
+    origin: Real,
     sigma: Real,
     rng: &mut ChaCha8Rng,
 ) -> Observation {
@@ -104,5 +107,9 @@ pub(crate) fn scan(
     for p in &mut pieces {
         p.height = noisy(p.height, sigma, rng);
     }
-    Observation::Scan { span, pieces }
+    Observation::Scan {
+        span,
+        origin,
+        pieces,
+    }
 }

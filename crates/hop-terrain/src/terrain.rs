@@ -198,6 +198,28 @@ impl Terrain {
         Ok(Self { all })
     }
 
+    /// The same terrain with neighbouring pieces of the same surface and height joined into one:
+    /// the same geometry (every query answers the same), fewer pieces to walk.
+    pub fn joined(&self) -> Terrain {
+        // The off-map holes stay as they are (they bracket the map's extent).
+        let n = self.all.len();
+        let mut all: Vec<Piece> = Vec::with_capacity(n);
+        for (i, p) in self.all.iter().enumerate() {
+            match all.last_mut() {
+                Some(last)
+                    if i > 1
+                        && i + 1 < n
+                        && last.surface == p.surface
+                        && last.height == p.height =>
+                {
+                    last.end = p.end;
+                }
+                _ => all.push(*p),
+            }
+        }
+        Terrain { all }
+    }
+
     /// The same terrain with every height raised by `offset` (the virtual terrain for `offset = l0`).
     pub fn raised(&self, offset: Real) -> Terrain {
         let all = self

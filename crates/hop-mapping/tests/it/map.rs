@@ -16,7 +16,11 @@ fn flat() -> Terrain {
 
 fn scan(pieces: Vec<PieceSpec>) -> Observation {
     let span = Interval::new(pieces[0].start, pieces[pieces.len() - 1].end);
-    Observation::Scan { span, pieces }
+    Observation::Scan {
+        span,
+        origin: span.lo,
+        pieces,
+    }
 }
 
 #[test]
@@ -127,4 +131,126 @@ fn a_short_rest_joins_the_correction_and_what_was_seen_is_remembered() {
     });
     assert!(map.is_seen(Interval::new(1.5, 1.8)));
     assert!(!map.is_seen(Interval::new(0.0, 0.3)));
+}
+
+/// The fig7-like terrain of the lattice tests: flat, a step, a hole, flat (3 m).
+fn stepped() -> Terrain {
+    Terrain::new(&[
+        PieceSpec::ground(0.0, 1.0, 0.0),
+        PieceSpec::ground(1.0, 1.75, 0.25),
+        PieceSpec::hole(1.75, 2.0, -1.0),
+        PieceSpec::ground(2.0, 3.0, 0.0),
+    ])
+    .unwrap()
+}
+
+/// The ends of the foothold sections of `t` (the cuts of the lattice).
+fn cuts(t: &Terrain) -> Vec<f64> {
+    let model = hop_regions::Model::new(hop_dynamics::Params::default(), t);
+    let (sections, _) = hop_regions::sections(&model, &hop_regions::GenerationParams::default());
+    sections.iter().flat_map(|s| [s.start, s.end]).collect()
+}
+
+#[test]
+fn on_the_lattice_the_prior_is_cut_into_cells_with_the_same_sections_and_heights() {
+    let prior = stepped();
+    let map = Map::on_lattice(&prior, &cuts(&prior), MapOptions::default()).unwrap();
+    // 4 + 3 cells of ground, the hole, 4 cells.
+    assert_eq!(map.pieces().len(), 12);
+    for y in [0.0, 0.1, 0.25, 0.99, 1.0, 1.6, 1.75, 1.9, 2.0, 2.5, 3.0] {
+        assert_eq!(map.terrain().height_at(y), prior.height_at(y), "y = {y}");
+    }
+    let params = hop_regions::GenerationParams::default();
+    let model = |t: &Terrain| hop_regions::Model::new(hop_dynamics::Params::default(), t);
+    let (a, _) = hop_regions::sections(&model(&prior), &params);
+    let (b, _) = hop_regions::sections(&model(map.terrain()), &params);
+    let geometry = |s: &hop_regions::Section| {
+        (
+            s.start.to_bits(),
+            s.end.to_bits(),
+            s.height.to_bits(),
+            s.ground,
+        )
+    };
+    assert_eq!(
+        a.iter().map(geometry).collect::<Vec<_>>(),
+        b.iter().map(geometry).collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn a_scan_takes_whole_cells_at_its_far_end_and_unchanged_cells_stay_apart() {
+    let prior = unknown_flat();
+    // As the mapping executive sets it: a rest shorter than a section joins a neighbour.
+    let options = MapOptions {
+        tolerance: 0.05,
+        min_piece: 0.25,
+    };
+    let mut map = Map::on_lattice(&prior, &cuts(&prior), options).unwrap();
+    let forward = Observation::Scan {
+        span: Interval::new(0.2, 1.2),
+        origin: 0.2,
+        pieces: vec![
+            PieceSpec::ground(0.2, 0.9, 0.0),
+            PieceSpec::ground(0.9, 1.2, 0.3),
+        ],
+    };
+    // From y = 0.2 forward to 1.2: a step up at 0.9 m. The far end lies inside the cell
+    // [1.0, 1.25]: the map takes the scan up to 1.0 only.
+    let changes = map.observe(&forward, |y| Interval::new(y, y));
+    assert_eq!(changes.len(), 1, "{changes:?}");
+    assert_eq!(changes[0].span, Interval::new(0.9, 1.0));
+    assert!(map.is_seen(Interval::new(0.2, 1.0)));
+    assert!(!map.is_seen(Interval::new(0.9, 1.1)));
+    let p = map.pieces();
+    // The cells [0, 0.25] and [0.25, 0.5] unchanged; the rest [0.75, 0.9] of the cell cut by
+    // the step joins the cell beside it of its height, [0.5, 0.75] (the step stays at 0.9);
+    // the correction [0.9, 1.0]; beyond, the cells as they were.
+    assert_eq!(p[1], PieceSpec::ground(0.25, 0.5, 0.0));
+    assert_eq!(p[2], PieceSpec::ground(0.5, 0.9, 0.0));
+    assert_eq!(p[3], PieceSpec::ground(0.9, 1.0, 0.3));
+    assert_eq!(p[4], PieceSpec::ground(1.0, 1.25, 0.0));
+    assert_eq!(p[5], PieceSpec::ground(1.25, 1.5, 0.0));
+    // Scanning backwards from 1.6 to 0.6: the far end lies in [0.5, 0.9], no cell any more, and
+    // stays; so does the near end, and the rest [1.6, 1.75] of its cell joins the next cell of
+    // its height.
+    let changes = map.observe(
+        &Observation::Scan {
+            span: Interval::new(0.6, 1.6),
+            origin: 1.6,
+            pieces: vec![
+                PieceSpec::ground(0.6, 0.9, 0.0),
+                PieceSpec::ground(0.9, 1.6, 0.3),
+            ],
+        },
+        |y| Interval::new(y, y),
+    );
+    let spans: Vec<_> = changes.iter().map(|c| (c.span.lo, c.span.hi)).collect();
+    assert_eq!(spans, vec![(1.0, 1.25), (1.25, 1.5), (1.5, 1.6)]);
+    let p = map.pieces();
+    assert_eq!(p[3], PieceSpec::ground(0.9, 1.6, 0.3));
+    assert_eq!(p[4], PieceSpec::ground(1.6, 2.0, 0.0));
+    assert_eq!(p[5], PieceSpec::ground(2.0, 2.25, 0.0));
+    // A backward scan whose far end lies in a cell: pulled back to the cell's end.
+    let changes = map.observe(
+        &Observation::Scan {
+            span: Interval::new(2.1, 2.9),
+            origin: 2.9,
+            pieces: vec![PieceSpec::ground(2.1, 2.9, -0.3)],
+        },
+        |y| Interval::new(y, y),
+    );
+    let spans: Vec<_> = changes.iter().map(|c| (c.span.lo, c.span.hi)).collect();
+    assert_eq!(spans, vec![(2.25, 2.5), (2.5, 2.75), (2.75, 3.0)]);
+    assert_eq!(map.pieces()[5], PieceSpec::ground(2.0, 2.25, 0.0));
+    assert_eq!(map.pieces()[6], PieceSpec::ground(2.25, 3.0, -0.3));
+    // Off the lattice (`Map::new`) the first scan moves the start of the flat piece beyond it.
+    let mut merged = Map::new(&prior, options).unwrap();
+    merged.observe(&forward, |y| Interval::new(y, y));
+    assert_eq!(merged.pieces()[2], PieceSpec::ground(1.2, 3.0, 0.0));
+}
+
+/// A flat map, as when nothing is known (3 m).
+fn unknown_flat() -> Terrain {
+    Terrain::new(&[PieceSpec::ground(0.0, 3.0, 0.0)]).unwrap()
 }

@@ -3,7 +3,7 @@
 
 use hop_dynamics::{Interval, Params};
 use hop_graph::{Edge, GraphOptions, edges_between};
-use hop_mapping::{Map, MapOptions, Network, repair};
+use hop_mapping::{Map, MapOptions, Network, RepairStats, repair};
 use hop_regions::{GenerationParams, Model};
 use hop_sim::Observation;
 use hop_terrain::{PieceSpec, Terrain};
@@ -76,6 +76,7 @@ fn assert_same(name: &str, repaired: &Network, scratch: &Network) {
 fn seen(start: f64, end: f64, height: f64) -> Observation {
     Observation::Scan {
         span: Interval::new(start, end),
+        origin: start,
         pieces: vec![PieceSpec::ground(start, end, height)],
     }
 }
@@ -138,6 +139,7 @@ fn the_repaired_graph_equals_the_graph_built_from_scratch() {
             "a hole seen in the flat",
             Observation::Scan {
                 span: Interval::new(4.2, 4.6),
+                origin: 4.2,
                 pieces: vec![
                     PieceSpec::ground(4.2, 4.5, 0.0),
                     PieceSpec::hole(4.5, 4.6, -1.0),
@@ -150,7 +152,18 @@ fn the_repaired_graph_equals_the_graph_built_from_scratch() {
     for (name, o) in &changes {
         let changed = map.observe(o, footprint);
         assert!(!changed.is_empty(), "{name}: the map did not change");
-        let (repaired, stats) = repair(&net, map.terrain(), &params, &options).unwrap();
+        let (repaired, stats) = repaired_as_rebuilt(name, &net, &map);
+        assert!(stats.kept > 0, "{name}: nothing kept");
+        net = repaired;
+    }
+}
+
+/// Repairs `net` for `map`, checks the result against a construction from scratch and returns it.
+fn repaired_as_rebuilt(name: &str, net: &Network, map: &Map) -> (Network, RepairStats) {
+    let params = GenerationParams::default();
+    let options = GraphOptions::default();
+    {
+        let (repaired, stats) = repair(net, map.terrain(), &params, &options).unwrap();
         let scratch = Network::build(
             Model::new(Params::default(), map.terrain()),
             &params,
@@ -166,10 +179,86 @@ fn the_repaired_graph_equals_the_graph_built_from_scratch() {
             stats.edges_kept,
             stats.time
         );
-        assert!(stats.kept > 0, "{name}: nothing kept");
         assert_same(name, &repaired, &scratch);
-        net = repaired;
+        (repaired, stats)
     }
+}
+
+/// `truth` seen from `origin` over `span`: its pieces clipped to the span.
+fn scan_of(truth: &Terrain, span: Interval, origin: f64) -> Observation {
+    let pieces = truth
+        .pieces()
+        .iter()
+        .filter(|p| p.end > span.lo && p.start < span.hi)
+        .map(|p| PieceSpec {
+            start: p.start.max(span.lo),
+            end: p.end.min(span.hi),
+            height: p.height,
+            surface: p.surface,
+        })
+        .collect();
+    Observation::Scan {
+        span,
+        origin,
+        pieces,
+    }
+}
+
+#[test]
+fn mapping_an_unknown_terrain_on_the_lattice_keeps_the_policies_beyond_the_scans() {
+    // Nothing known but flat ground; scans of 1.3 m (ending between section ends) reveal the
+    // small terrain from the start on. On the prior's lattice, the guessed ground beyond each
+    // scan keeps its sections and policies; merged (`Map::new`), it is cut anew every time.
+    let params = GenerationParams::default();
+    let options = GraphOptions::default();
+    let prior = Terrain::new(&[PieceSpec::ground(0.0, 5.0, 0.0)]).unwrap();
+    let truth = small();
+    let build =
+        |t: &Terrain| Network::build(Model::new(Params::default(), t), &params, &options).unwrap();
+    let first = build(&prior);
+    let n = first.generated.policies.len();
+    let cuts: Vec<f64> = first
+        .generated
+        .sections
+        .iter()
+        .flat_map(|s| [s.start, s.end])
+        .collect();
+    let options_map = MapOptions {
+        tolerance: 0.05,
+        min_piece: params.section_length,
+    };
+    let mut totals = Vec::new();
+    for mut map in [
+        Map::on_lattice(&prior, &cuts, options_map).unwrap(),
+        Map::new(&prior, options_map).unwrap(),
+    ] {
+        let mut net = first.clone();
+        let mut regenerated = Vec::new();
+        for origin in [0.2, 0.65, 1.1, 1.55, 2.0] {
+            let span = Interval::new(origin, origin + 1.3);
+            if map
+                .observe(&scan_of(&truth, span, origin), |y| Interval::new(y, y))
+                .is_empty()
+            {
+                continue;
+            }
+            let (repaired, stats) = repaired_as_rebuilt(&format!("scan from {origin}"), &net, &map);
+            regenerated.push(stats.regenerated);
+            net = repaired;
+        }
+        assert!(regenerated.len() >= 3, "{regenerated:?}");
+        totals.push(regenerated);
+    }
+    let (lattice, merged) = (&totals[0], &totals[1]);
+    println!("of {n} policies regenerated: on the lattice {lattice:?}, merged {merged:?}");
+    // The first scan shows the step and the hole: much changes either way. Then only the
+    // lattice keeps what lies beyond the scan.
+    assert_eq!(lattice[0], merged[0]);
+    assert!(
+        lattice[1..].iter().all(|&r| 5 * r < n) && merged[1..].iter().all(|&r| 2 * r > n),
+        "after the first scan: {lattice:?} on the lattice, {merged:?} merged, of {n}"
+    );
+    assert!(lattice.iter().sum::<usize>() * 2 < merged.iter().sum::<usize>());
 }
 
 #[test]

@@ -225,3 +225,71 @@ fn piece_index_at_takes_the_right_piece_at_a_boundary() {
     assert_eq!(t.piece_index_at(15.999), Some(11));
     assert_eq!(t.piece_index_at(16.0), None);
 }
+
+/// `Terrain::joined` of a terrain cut at random points inside its pieces: the pieces of the
+/// original again, and the same answer to every query, bit for bit.
+#[test]
+fn a_terrain_cut_into_parts_and_joined_again_answers_every_query_the_same() {
+    use crate::common::{G, Rng, random_terrain};
+    use hop_terrain::PieceSpec;
+    let mut rng = Rng::new(7);
+    for _ in 0..200 {
+        let t = random_terrain(&mut rng);
+        let mut cut = Vec::new();
+        for p in t.pieces() {
+            let mut start = p.start;
+            for _ in 0..(rng.next_u64() % 4) {
+                let at = rng.range(start, p.end);
+                if at > start && at < p.end {
+                    cut.push(PieceSpec {
+                        start,
+                        end: at,
+                        height: p.height,
+                        surface: p.surface,
+                    });
+                    start = at;
+                }
+            }
+            cut.push(PieceSpec {
+                start,
+                end: p.end,
+                height: p.height,
+                surface: p.surface,
+            });
+        }
+        let parts = Terrain::new(&cut).unwrap();
+        let joined = parts.joined();
+        assert_eq!(joined.pieces().len(), t.joined().pieces().len());
+        assert_eq!(joined.extent(), t.extent());
+        let (lo, hi) = t.extent();
+        for _ in 0..200 {
+            let y = rng.range(lo - 0.5, hi + 0.5);
+            // Boundaries too: the height there is the higher neighbour's.
+            let y = if rng.chance(0.2) {
+                cut[(rng.next_u64() as usize) % cut.len()].start
+            } else {
+                y
+            };
+            let z = rng.range(-1.5, 3.0);
+            let yd = rng.range(-3.0, 3.0);
+            let z_end = z - rng.range(0.0, 2.0);
+            assert_eq!(joined.height_at(y).to_bits(), parts.height_at(y).to_bits());
+            assert_eq!(joined.is_free(y, z), parts.is_free(y, z));
+            assert_eq!(
+                joined.arc_is_free(y, z, yd, z_end, G),
+                parts.arc_is_free(y, z, yd, z_end, G),
+                "arc from ({y}, {z}), yd {yd}, down to {z_end}"
+            );
+            let (a, b) = (
+                joined.first_contact(y, z, yd, G),
+                parts.first_contact(y, z, yd, G),
+            );
+            assert_eq!(a.point, b.point, "contact from ({y}, {z}), yd {yd}");
+            let y2 = y + rng.range(0.0, 2.0);
+            assert_eq!(
+                joined.max_height_between(y, y2, true, false).to_bits(),
+                parts.max_height_between(y, y2, true, false).to_bits()
+            );
+        }
+    }
+}
