@@ -39,6 +39,7 @@ pub fn write_run_outputs(
         model: &p.model,
         actual: &s.actual,
         sensed: &s.sensed,
+        learned: runs.mapping.as_ref().map(|m| m.network.model.ground()),
         leg_length: s.params.leg_length(),
         trajectories: vec![
             Trajectory {

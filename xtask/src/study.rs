@@ -96,6 +96,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         model: &prepared.model,
         actual: &s.actual,
         sensed: &s.sensed,
+        learned: None,
         leg_length: s.params.leg_length(),
         trajectories,
         cross_sections: Vec::new(),

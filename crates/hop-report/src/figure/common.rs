@@ -508,7 +508,8 @@ pub(crate) fn view_bottom(terrains: &[&Terrain]) -> Real {
 
 /// The virtual surfaces of two terrains differ (piece by piece).
 pub(crate) fn differs(a: &Terrain, b: &Terrain) -> bool {
-    a.pieces() != b.pieces()
+    // Pieces cut into sections are not different ground (a map kept on its section lattice).
+    a.joined().pieces() != b.joined().pieces()
 }
 
 /// Lowest and highest ground height of a terrain (holes excluded; the hole floors when there

@@ -56,6 +56,9 @@ pub struct RunFigure<'a> {
     pub actual: &'a Terrain,
     /// The ground the planner sensed (real heights), drawn dashed when it differs.
     pub sensed: &'a Terrain,
+    /// The map a mapping run ended with (real heights), drawn dashed in the mapping run's colour
+    /// where it differs from the actual ground (`None`: no mapping run).
+    pub learned: Option<&'a Terrain>,
     /// Leg rest length `l0`: the thin line is the actual ground raised by it (where the body
     /// bounces).
     pub leg_length: Real,
@@ -235,6 +238,29 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
                 SENSED_LINE.stroke_width(1),
             )?;
         }
+        // What the mapping run's map still had wrong at the end (in its trajectory's colour;
+        // stretches under a micrometre, round-off of piece ends, left out).
+        let learned = fig
+            .learned
+            .map(|m| {
+                let mut lines = common::differing_outline(fig.actual, m);
+                lines.retain(|line| {
+                    let ys = line.iter().map(|p| p.0);
+                    let (lo, hi) = ys.fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), y| {
+                        (lo.min(y), hi.max(y))
+                    });
+                    hi - lo > 1e-6
+                });
+                lines
+            })
+            .filter(|lines| !lines.is_empty())
+            .map(|lines| {
+                let position = fig.trajectories.iter().position(|t| t.label == "mapping");
+                (lines, trajectory_colour("mapping", position.unwrap_or(0)))
+            });
+        if let Some((lines, colour)) = &learned {
+            common::draw_dashed(&mut chart, lines, &view, colour.stroke_width(2))?;
+        }
         let virtual_lines = common::ground_lines(fig.actual, l0);
         common::draw_lines(
             &mut chart,
@@ -261,6 +287,9 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
                 "sensed virtual surface".into(),
                 Glyph::Dashed(SENSED_LINE, 1),
             ));
+        }
+        if let Some((_, colour)) = learned {
+            entries.push(("mapping's map at the end".into(), Glyph::Dashed(colour, 2)));
         }
         entries.push((
             "virtual surface (ground + l0)".into(),
@@ -390,7 +419,7 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
                         .map(|&p| Cross::new(p, 9, BLACK.stroke_width(3))),
                 )
                 .map_err(Error::draw)?;
-            entries.push(("crash: foot on the ground, leg".into(), Glyph::Cross(BLACK)));
+            entries.push(("crash at the foot (leg drawn)".into(), Glyph::Cross(BLACK)));
         }
         draw_legend(&legend_area, 56, &entries)?;
         root.present().map_err(Error::draw)?;

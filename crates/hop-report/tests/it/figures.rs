@@ -28,6 +28,7 @@ fn run_figure_is_well_formed_and_labelled() {
         model: &f.model,
         actual: &f.terrain,
         sensed: &f.terrain,
+        learned: None,
         leg_length: f.params.leg_length(),
         trajectories: vec![
             Trajectory {
@@ -98,6 +99,7 @@ fn run_figure_draws_the_sensed_ground_when_it_differs_and_stays_small() {
         model: &f.model,
         actual: &actual,
         sensed: &f.terrain,
+        learned: None,
         leg_length: 0.4,
         trajectories: vec![Trajectory {
             label: "reactive",
@@ -112,6 +114,65 @@ fn run_figure_draws_the_sensed_ground_when_it_differs_and_stays_small() {
     check_svg(&svg);
     assert!(svg.contains("sensed ground"));
     assert!(svg.len() < 2_000_000, "{} bytes", svg.len());
+}
+
+#[test]
+fn run_figure_draws_the_mapping_runs_final_map_where_it_is_still_wrong() {
+    let f = fixture();
+    let reactive = labelled_run();
+    // The actual ground cut into cells (as a map on its section lattice): not drawn.
+    let cut: Vec<hop_terrain::PieceSpec> = f
+        .terrain
+        .pieces()
+        .iter()
+        .flat_map(|p| {
+            let mid = 0.5 * (p.start + p.end);
+            [
+                hop_terrain::PieceSpec {
+                    end: mid,
+                    ..spec(p)
+                },
+                hop_terrain::PieceSpec {
+                    start: mid,
+                    ..spec(p)
+                },
+            ]
+        })
+        .collect();
+    let same = hop_terrain::Terrain::new(&cut).unwrap();
+    let wrong = other_terrain();
+    let draw = |learned: &hop_terrain::Terrain| {
+        run_figure(&RunFigure {
+            title: "mapping".to_string(),
+            model: &f.model,
+            actual: &f.terrain,
+            sensed: &f.terrain,
+            learned: Some(learned),
+            leg_length: 0.4,
+            trajectories: vec![Trajectory {
+                label: "mapping",
+                path: &reactive.path,
+                crash: None,
+            }],
+            cross_sections: Vec::new(),
+            start: START,
+            goal: GOAL,
+        })
+        .unwrap()
+    };
+    let svg = draw(&wrong);
+    check_svg(&svg);
+    assert!(svg.contains("map at the end"));
+    assert!(!draw(&same).contains("map at the end"));
+}
+
+fn spec(p: &hop_terrain::Piece) -> hop_terrain::PieceSpec {
+    hop_terrain::PieceSpec {
+        start: p.start,
+        end: p.end,
+        height: p.height,
+        surface: p.surface,
+    }
 }
 
 #[test]
@@ -130,6 +191,7 @@ fn run_figure_survives_odd_input() {
         model: &f.model,
         actual: &f.terrain,
         sensed: &f.terrain,
+        learned: None,
         leg_length: 0.4,
         trajectories: vec![Trajectory {
             label: "anything",
@@ -151,6 +213,7 @@ fn run_figure_survives_odd_input() {
         model: &f.model,
         actual: &f.terrain,
         sensed: &f.terrain,
+        learned: None,
         leg_length: f64::NAN,
         trajectories: vec![],
         cross_sections: vec![],
