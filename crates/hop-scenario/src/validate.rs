@@ -877,6 +877,21 @@ fn disturbances(c: &mut Checker, def: &ScenarioDef) {
 /// nothing is known beyond it.
 fn sensing_checks(c: &mut Checker, def: &ScenarioDef) {
     c.non_negative("sensed_error", def.sensed_error, "a standard deviation");
+    if def.sensed_error > 0.0 && def.disturbances.sensed_height_error > 0.0 {
+        // Two draws of one error, each from its own stream: which one a study varies would be
+        // anyone's guess.
+        c.push(
+            "sensed_error",
+            def.sensed_error.to_string(),
+            format!(
+                "and disturbances.sensed_height_error ({}) both perturb the sensed map: set one \
+                 (sensed_error: normal with this sd, a new map per seed of `cargo xtask study`; \
+                 disturbances.sensed_height_error: uniform within the bound, a new map per \
+                 trial of `cargo xtask sweep`)",
+                def.disturbances.sensed_height_error
+            ),
+        );
+    }
     let Some(s) = def.sensing else {
         return;
     };

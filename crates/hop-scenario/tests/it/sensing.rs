@@ -58,3 +58,18 @@ fn bad_sensing_values_name_their_field() {
     let text = problems(&[("sensing", "(unknown_beyond: true)")]);
     assert!(text.contains("sensing.unknown_beyond"), "{text}");
 }
+
+#[test]
+fn the_two_sensed_map_errors_are_not_set_together() {
+    let text = problems(&[
+        ("sensed_error", "0.1"),
+        ("disturbances", "(sensed_height_error: 0.2)"),
+    ]);
+    assert!(
+        text.contains("sensed_error") && text.contains("disturbances.sensed_height_error"),
+        "{text}"
+    );
+    // Either alone is valid.
+    load_with(&[("sensed_error", "0.1")]);
+    load_with(&[("disturbances", "(sensed_height_error: 0.2)")]);
+}
