@@ -1,6 +1,9 @@
-//! `cargo xtask study FILE [--seeds N]`: Monte Carlo over disturbance seeds.
+//! `cargo xtask study FILE [--seeds N] [--new-terrain]`: Monte Carlo over disturbance seeds
+//! (and, with `--new-terrain`, over terrains).
 
 use std::path::PathBuf;
+
+use anyhow::Context;
 
 use hop_graph::GraphOptions;
 use hop_pipeline::prepare;
@@ -27,12 +30,25 @@ pub struct Args {
     /// `out/<FILE's stem>-study.svg`.
     #[arg(long, value_name = "OUT.svg")]
     figure: Option<PathBuf>,
+    /// A new terrain per seed: the file's `terrain_generator` with its seed set to the study's
+    /// (mapping studies; the sensed map follows the file's rules, e.g. `unknown_beyond`).
+    #[arg(long)]
+    new_terrain: bool,
 }
 
 /// Plans once, then runs the reactive and open-loop controllers for every seed.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.file)?;
     check_study_steps(&scenario, args.seeds)?;
+    if args.new_terrain
+        && !(scenario.controller == hop_scenario::ControllerKind::Mapping
+            || scenario.sensed_error > 0.0)
+    {
+        anyhow::bail!(
+            "{}: --new-terrain is for mapping studies (controller: Mapping or sensed_error)",
+            args.file.display()
+        );
+    }
     if scenario.sensed_error > 0.0 || scenario.controller == hop_scenario::ControllerKind::Mapping {
         return map_study(args, scenario);
     }
@@ -166,10 +182,42 @@ fn slip_summary(policies: &[hop_regions::Policy], runs: &[hop_pipeline::StudyRun
 /// A new sensed map per seed (when the scenario has `sensed_error`), prepared from scratch, then
 /// the reactive, mapping and open-loop runs with that seed's disturbances.
 fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()> {
+    // With --new-terrain: the file's definition, to be validated with each seed's generator.
+    let name = args.file.display().to_string();
+    let def = if args.new_terrain {
+        let text =
+            std::fs::read_to_string(&args.file).with_context(|| format!("cannot read {name}"))?;
+        let def = hop_scenario::parse(&name, &text)?;
+        if def.terrain_generator.is_none() {
+            anyhow::bail!("{name}: --new-terrain needs a terrain_generator in the file");
+        }
+        Some(def)
+    } else {
+        None
+    };
     let bar = indicatif::ProgressBar::new(args.seeds);
     let mut outcomes: Vec<[String; 3]> = Vec::new();
     let mut failed = Vec::new();
     for seed in args.first_seed..args.first_seed.saturating_add(args.seeds) {
+        let scenario = match &def {
+            Some(def) => {
+                let mut def = def.clone();
+                if let Some(g) = def.terrain_generator.as_mut() {
+                    g.seed = seed;
+                }
+                match hop_scenario::Scenario::from_def(&name, &def) {
+                    Ok(s) => s,
+                    Err(e) => {
+                        crate::say!("seed {seed}: the terrain of this seed: {e}");
+                        outcomes.push(std::array::from_fn(|_| "no_plan".to_string()));
+                        failed.push(seed);
+                        bar.inc(1);
+                        continue;
+                    }
+                }
+            }
+            None => scenario.clone(),
+        };
         let prepared = match hop_pipeline::prepare_seeded(
             scenario.clone(),
             seed,
@@ -209,12 +257,19 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
         bar.inc(1);
     }
     bar.finish_and_clear();
+    let what = if def.is_some() {
+        "a new terrain per seed (terrain_generator.seed = seed)".to_string()
+    } else {
+        format!(
+            "a new sensed map per seed (height error sd {} m)",
+            scenario.sensed_error
+        )
+    };
     crate::say!(
-        "scenario {}: {} seeds from {}, a new sensed map per seed (height error sd {} m)",
+        "scenario {}: {} seeds from {}, {what}",
         scenario.name,
         outcomes.len(),
         args.first_seed,
-        scenario.sensed_error
     );
     crate::say!(
         "{:<10} {:>12} {:>8} {:>10} {:>11} {:>8}",

@@ -46,6 +46,10 @@ pub struct MappingSetup {
     pub observed_only: bool,
 }
 
+/// How much nearer the goal (in `y`) a scouting hop's goal point must be than the apex, m
+/// (`MappingExecutive`'s observed-only rule).
+const SCOUT_STEP: Real = 0.05;
+
 /// The stretch a touchdown at `y` stands for: the section under it, else `half` either side.
 fn footprint(sections: &[hop_regions::Section], half: Real, y: Real) -> Interval {
     let i = sections.partition_point(|s| s.end < y);
@@ -283,13 +287,23 @@ impl MappingExecutive {
         if self.setup.observed_only {
             // Every hand-over of every holding policy whose hop stays over observed terrain: the
             // least value among those that make progress (value below the last choice's, so
-            // that the choice cannot loop while the plan stands), else the least value.
+            // that the choice cannot loop while the plan stands); else the least value among
+            // those that scout (the goal point at least `SCOUT_STEP` nearer the goal than the
+            // apex: the next scan reaches farther, and each such hop gains ground, so they
+            // cannot loop either); else the least value.
+            let to_goal = |y: Real| (y - self.setup.goal.y).abs();
+            let scouts = |goal: &Apex| to_goal(goal.y) < to_goal(measured.y) - SCOUT_STEP;
             let mut progress: Option<(Real, usize, Apex, Option<usize>)> = None;
+            let mut scout: Option<(Real, usize, Apex, Option<usize>)> = None;
             let mut any: Option<(Real, usize, Apex, Option<usize>)> = None;
+            let beaten = |best: &Option<(Real, usize, Apex, Option<usize>)>, value: Real| {
+                best.is_some_and(|(v, ..)| v <= value)
+            };
             for id in candidates.iter().copied().filter(|id| holds(id)) {
                 for (goal, next, value) in self.options(plan, id) {
-                    if any.is_some_and(|(v, ..)| v <= value)
-                        && (value >= last || progress.is_some_and(|(v, ..)| v <= value))
+                    if beaten(&any, value)
+                        && (value >= last || beaten(&progress, value))
+                        && (!scouts(&goal) || beaten(&scout, value))
                     {
                         continue;
                     }
@@ -297,15 +311,18 @@ impl MappingExecutive {
                         continue;
                     }
                     let option = Some((value, id, goal, next));
-                    if any.is_none_or(|(v, ..)| value < v) {
+                    if !beaten(&any, value) {
                         any = option;
                     }
-                    if value < last && progress.is_none_or(|(v, ..)| value < v) {
+                    if value < last && !beaten(&progress, value) {
                         progress = option;
+                    }
+                    if scouts(&goal) && !beaten(&scout, value) {
+                        scout = option;
                     }
                 }
             }
-            if let Some((value, id, goal, next)) = progress.or(any) {
+            if let Some((value, id, goal, next)) = progress.or(scout).or(any) {
                 return decide(id, goal, next, value);
             }
         }

@@ -15,12 +15,11 @@
 //! the prior's ground is cut at its foothold sections' ends into *cells*, one section each, and a
 //! cell no observation has changed stays a piece of its own, so its section, and every policy on
 //! it, stays bit for bit what it was. Without this, a correction merged with the guessed ground
-//! beside it, and a scan ending between two section ends, moved the start of the long guessed
+//! beside it, so a scan ending between two section ends moved the start of the long guessed
 //! piece beyond it, re-cut every section there and made every repair a rebuild. So:
-//! - a scan's far end (away from the body) that falls inside an unchanged cell is pulled back
-//!   to the cell's start (the map takes the frontier cell whole at the next scan);
 //! - unchanged cells never merge, with each other or with a correction, except that a rest of a
-//!   changed cell shorter than `min_piece` joins the unchanged cell beside it of its height;
+//!   changed cell shorter than `min_piece` joins the unchanged cell beside it of its height (a
+//!   scan that ends inside a cell and changes it re-cuts that cell and the next only);
 //! - snapping applies to written ground only, comparing run lengths (a run: neighbours of the
 //!   same surface and height), so that a cell beside a correction counts as the whole ground it
 //!   belongs to, as the merged piece did.
@@ -153,26 +152,6 @@ impl Map {
         Ok(())
     }
 
-    /// A scan's `span` with its far end (the one away from `origin`) pulled back to the end of
-    /// the unchanged cell it falls inside, if any; `None` when nothing is left. The near end, at
-    /// the body, stays: a rest of the cell there is handled as any rest (`write`).
-    fn whole_cells(&self, span: Interval, origin: Real) -> Option<Interval> {
-        let cell_at = |y: Real| {
-            let i = self.pieces.partition_point(|p| p.end <= y);
-            self.pieces
-                .get(i)
-                .filter(|p| self.cells[i] && p.start < y && y < p.end)
-        };
-        let forward = (origin - span.lo).abs() <= (span.hi - origin).abs();
-        let (mut lo, mut hi) = (span.lo, span.hi);
-        if forward {
-            hi = cell_at(hi).map_or(hi, |p| p.start);
-        } else {
-            lo = cell_at(lo).map_or(lo, |p| p.end);
-        }
-        (hi > lo).then(|| Interval::new(lo, hi))
-    }
-
     /// `true` when `[a, b]` lies in what was observed (scans and touchdown footprints).
     pub fn is_seen(&self, span: Interval) -> bool {
         let i = self.seen.partition_point(|s| s.hi < span.lo);
@@ -225,22 +204,9 @@ impl Map {
                 self.mark_seen(span);
                 vec![PieceSpec::ground(span.lo, span.hi, *height)]
             }
-            Observation::Scan {
-                span,
-                origin,
-                pieces,
-            } => {
-                let Some(taken) = self.whole_cells(*span, *origin) else {
-                    return Vec::new();
-                };
-                self.mark_seen(taken);
-                pieces
-                    .iter()
-                    .filter_map(|p| {
-                        let (start, end) = (p.start.max(taken.lo), p.end.min(taken.hi));
-                        (end > start).then_some(PieceSpec { start, end, ..*p })
-                    })
-                    .collect()
+            Observation::Scan { span, pieces } => {
+                self.mark_seen(*span);
+                pieces.clone()
             }
         };
         let mut changes = Vec::new();

@@ -234,7 +234,7 @@ pub enum ControllerDef {
 }
 
 /// `sensing: (touchdown: true, horizon: Some(2.0), unknown_beyond: false, tolerance: 0.05,
-/// unknown_height: 0.0)`.
+/// unknown_height: 0.0)` (`tolerance` a bare number; left out, it follows the height noise).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(rename = "Sensing", deny_unknown_fields)]
 pub struct SensingDef {
@@ -251,17 +251,28 @@ pub struct SensingDef {
     /// Height assumed for unknown ground, m (default 0).
     #[serde(default)]
     pub unknown_height: Real,
-    /// A sensed height that differs from the map by more than this changes it, m (default 0.05).
-    #[serde(default = "default_map_tolerance")]
-    pub tolerance: Real,
+    /// A sensed height that differs from the map by more than this changes it, m (default:
+    /// three times the height noise, at least 1 µm).
+    #[serde(default, deserialize_with = "bare_number")]
+    pub tolerance: Option<Real>,
+}
+
+/// An optional number written bare (`tolerance: 0.05`, not `Some(0.05)`).
+fn bare_number<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<Real>, D::Error> {
+    Real::deserialize(d).map(Some)
+}
+
+/// The map-update tolerance when the file gives none: three standard deviations of the sensed
+/// heights' noise (`disturbances.measurement_noise.z`; 99.7 % of the noise stays under it), at
+/// least 1 µm. Every step up the hopper meets in a stance shift is a wall to the model, however
+/// small, so a tolerance above the noise hides real steps (a 4 cm one under a 5 cm tolerance
+/// crashed a mapping run over unknown terrain); without noise the map takes what it senses.
+pub fn default_map_tolerance(height_noise: Real) -> Real {
+    (3.0 * height_noise).max(1e-6)
 }
 
 fn yes() -> bool {
     true
-}
-
-fn default_map_tolerance() -> Real {
-    0.05
 }
 
 fn default_max_hops() -> usize {

@@ -282,7 +282,9 @@ fn build(
             },
             unknown_beyond: d.unknown_beyond,
             unknown_height: d.unknown_height,
-            tolerance: d.tolerance,
+            tolerance: d.tolerance.unwrap_or_else(|| {
+                crate::schema::default_map_tolerance(def.disturbances.measurement_noise.z)
+            }),
         });
     let controller = match def.controller {
         ControllerDef::Reactive => ControllerKind::Reactive,
@@ -905,5 +907,7 @@ fn sensing_checks(c: &mut Checker, def: &ScenarioDef) {
         );
     }
     c.finite("sensing.unknown_height", s.unknown_height);
-    c.non_negative("sensing.tolerance", s.tolerance, "a tolerance");
+    if let Some(t) = s.tolerance {
+        c.non_negative("sensing.tolerance", t, "a tolerance");
+    }
 }

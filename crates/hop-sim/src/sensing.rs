@@ -44,8 +44,6 @@ pub enum Observation {
     Scan {
         /// The stretch scanned.
         span: Interval,
-        /// Where the scan was taken from: the end of `span` at the body (the apex's `y`).
-        origin: Real,
         /// The terrain seen, sorted, contiguous over `span`.
         pieces: Vec<PieceSpec>,
     },
@@ -78,7 +76,6 @@ pub(crate) fn touchdown(
 pub(crate) fn scan(
     actual: &Terrain,
     span: Interval,
-    origin: Real,
     sigma: Real,
     rng: &mut ChaCha8Rng,
 ) -> Observation {
@@ -107,9 +104,5 @@ pub(crate) fn scan(
     for p in &mut pieces {
         p.height = noisy(p.height, sigma, rng);
     }
-    Observation::Scan {
-        span,
-        origin,
-        pieces,
-    }
+    Observation::Scan { span, pieces }
 }

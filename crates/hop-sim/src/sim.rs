@@ -204,7 +204,7 @@ fn simulate_full(
             } else {
                 Interval::new(apex.y - horizon, apex.y)
             };
-            let seen = sensing::scan(actual_ground, span, apex.y, height_noise, &mut sensing_rng);
+            let seen = sensing::scan(actual_ground, span, height_noise, &mut sensing_rng);
             controller.observe(&seen);
         }
         let Some(command) = controller.decide(&measured) else {

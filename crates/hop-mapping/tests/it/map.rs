@@ -16,11 +16,7 @@ fn flat() -> Terrain {
 
 fn scan(pieces: Vec<PieceSpec>) -> Observation {
     let span = Interval::new(pieces[0].start, pieces[pieces.len() - 1].end);
-    Observation::Scan {
-        span,
-        origin: span.lo,
-        pieces,
-    }
+    Observation::Scan { span, pieces }
 }
 
 #[test]
@@ -179,71 +175,62 @@ fn on_the_lattice_the_prior_is_cut_into_cells_with_the_same_sections_and_heights
 }
 
 #[test]
-fn a_scan_takes_whole_cells_at_its_far_end_and_unchanged_cells_stay_apart() {
+fn a_correction_cuts_only_the_cells_it_meets_and_unchanged_cells_stay_apart() {
     let prior = unknown_flat();
     // As the mapping executive sets it: a rest shorter than a section joins a neighbour.
     let options = MapOptions {
-        tolerance: 0.05,
+        tolerance: 1e-6,
         min_piece: 0.25,
     };
     let mut map = Map::on_lattice(&prior, &cuts(&prior), options).unwrap();
-    let forward = Observation::Scan {
-        span: Interval::new(0.2, 1.2),
-        origin: 0.2,
-        pieces: vec![
-            PieceSpec::ground(0.2, 0.9, 0.0),
-            PieceSpec::ground(0.9, 1.2, 0.3),
-        ],
-    };
-    // From y = 0.2 forward to 1.2: a step up at 0.9 m. The far end lies inside the cell
-    // [1.0, 1.25]: the map takes the scan up to 1.0 only.
+    let forward = scan(vec![
+        PieceSpec::ground(0.2, 0.9, 0.0),
+        PieceSpec::ground(0.9, 1.2, 0.3),
+    ]);
+    // From y = 0.2 to 1.2: a step up at 0.9 m, seen up to 1.2, inside the cell [1.0, 1.25].
     let changes = map.observe(&forward, |y| Interval::new(y, y));
-    assert_eq!(changes.len(), 1, "{changes:?}");
-    assert_eq!(changes[0].span, Interval::new(0.9, 1.0));
-    assert!(map.is_seen(Interval::new(0.2, 1.0)));
-    assert!(!map.is_seen(Interval::new(0.9, 1.1)));
+    let spans: Vec<_> = changes.iter().map(|c| (c.span.lo, c.span.hi)).collect();
+    assert_eq!(spans, vec![(0.9, 1.0), (1.0, 1.2)]);
+    assert!(map.is_seen(Interval::new(0.2, 1.2)));
+    assert!(!map.is_seen(Interval::new(1.1, 1.3)));
     let p = map.pieces();
     // The cells [0, 0.25] and [0.25, 0.5] unchanged; the rest [0.75, 0.9] of the cell cut by
     // the step joins the cell beside it of its height, [0.5, 0.75] (the step stays at 0.9);
-    // the correction [0.9, 1.0]; beyond, the cells as they were.
+    // the correction; the rest [1.2, 1.25] of the frontier cell joins the next cell; beyond,
+    // the cells as they were.
     assert_eq!(p[1], PieceSpec::ground(0.25, 0.5, 0.0));
     assert_eq!(p[2], PieceSpec::ground(0.5, 0.9, 0.0));
-    assert_eq!(p[3], PieceSpec::ground(0.9, 1.0, 0.3));
-    assert_eq!(p[4], PieceSpec::ground(1.0, 1.25, 0.0));
-    assert_eq!(p[5], PieceSpec::ground(1.25, 1.5, 0.0));
-    // Scanning backwards from 1.6 to 0.6: the far end lies in [0.5, 0.9], no cell any more, and
-    // stays; so does the near end, and the rest [1.6, 1.75] of its cell joins the next cell of
-    // its height.
+    assert_eq!(p[3], PieceSpec::ground(0.9, 1.2, 0.3));
+    assert_eq!(p[4], PieceSpec::ground(1.2, 1.5, 0.0));
+    assert_eq!(p[5], PieceSpec::ground(1.5, 1.75, 0.0));
+    assert_eq!(p[6], PieceSpec::ground(1.75, 2.0, 0.0));
+    // The step goes on to 1.6: the pieces it covers join the correction, the rest [1.6, 1.75]
+    // of the cell it ends in joins the next cell.
     let changes = map.observe(
-        &Observation::Scan {
-            span: Interval::new(0.6, 1.6),
-            origin: 1.6,
-            pieces: vec![
-                PieceSpec::ground(0.6, 0.9, 0.0),
-                PieceSpec::ground(0.9, 1.6, 0.3),
-            ],
-        },
+        &scan(vec![
+            PieceSpec::ground(0.6, 0.9, 0.0),
+            PieceSpec::ground(0.9, 1.6, 0.3),
+        ]),
         |y| Interval::new(y, y),
     );
     let spans: Vec<_> = changes.iter().map(|c| (c.span.lo, c.span.hi)).collect();
-    assert_eq!(spans, vec![(1.0, 1.25), (1.25, 1.5), (1.5, 1.6)]);
+    assert_eq!(spans, vec![(1.2, 1.5), (1.5, 1.6)]);
     let p = map.pieces();
     assert_eq!(p[3], PieceSpec::ground(0.9, 1.6, 0.3));
     assert_eq!(p[4], PieceSpec::ground(1.6, 2.0, 0.0));
     assert_eq!(p[5], PieceSpec::ground(2.0, 2.25, 0.0));
-    // A backward scan whose far end lies in a cell: pulled back to the cell's end.
-    let changes = map.observe(
-        &Observation::Scan {
-            span: Interval::new(2.1, 2.9),
-            origin: 2.9,
-            pieces: vec![PieceSpec::ground(2.1, 2.9, -0.3)],
-        },
-        |y| Interval::new(y, y),
-    );
+    // A dip to the map's end: the rest [2.9, 3.0] has no ground of its height beyond it and
+    // joins the correction; the rest [2.0, 2.1] joins the piece before it.
+    let changes = map.observe(&scan(vec![PieceSpec::ground(2.1, 2.9, -0.3)]), |y| {
+        Interval::new(y, y)
+    });
     let spans: Vec<_> = changes.iter().map(|c| (c.span.lo, c.span.hi)).collect();
-    assert_eq!(spans, vec![(2.25, 2.5), (2.5, 2.75), (2.75, 3.0)]);
-    assert_eq!(map.pieces()[5], PieceSpec::ground(2.0, 2.25, 0.0));
-    assert_eq!(map.pieces()[6], PieceSpec::ground(2.25, 3.0, -0.3));
+    assert_eq!(
+        spans,
+        vec![(2.1, 2.25), (2.25, 2.5), (2.5, 2.75), (2.75, 3.0)]
+    );
+    assert_eq!(map.pieces()[4], PieceSpec::ground(1.6, 2.1, 0.0));
+    assert_eq!(map.pieces()[5], PieceSpec::ground(2.1, 3.0, -0.3));
     // Off the lattice (`Map::new`) the first scan moves the start of the flat piece beyond it.
     let mut merged = Map::new(&prior, options).unwrap();
     merged.observe(&forward, |y| Interval::new(y, y));

@@ -76,7 +76,6 @@ fn assert_same(name: &str, repaired: &Network, scratch: &Network) {
 fn seen(start: f64, end: f64, height: f64) -> Observation {
     Observation::Scan {
         span: Interval::new(start, end),
-        origin: start,
         pieces: vec![PieceSpec::ground(start, end, height)],
     }
 }
@@ -139,7 +138,6 @@ fn the_repaired_graph_equals_the_graph_built_from_scratch() {
             "a hole seen in the flat",
             Observation::Scan {
                 span: Interval::new(4.2, 4.6),
-                origin: 4.2,
                 pieces: vec![
                     PieceSpec::ground(4.2, 4.5, 0.0),
                     PieceSpec::hole(4.5, 4.6, -1.0),
@@ -184,8 +182,8 @@ fn repaired_as_rebuilt(name: &str, net: &Network, map: &Map) -> (Network, Repair
     }
 }
 
-/// `truth` seen from `origin` over `span`: its pieces clipped to the span.
-fn scan_of(truth: &Terrain, span: Interval, origin: f64) -> Observation {
+/// `truth` seen over `span`: its pieces clipped to the span.
+fn scan_of(truth: &Terrain, span: Interval) -> Observation {
     let pieces = truth
         .pieces()
         .iter()
@@ -197,11 +195,7 @@ fn scan_of(truth: &Terrain, span: Interval, origin: f64) -> Observation {
             surface: p.surface,
         })
         .collect();
-    Observation::Scan {
-        span,
-        origin,
-        pieces,
-    }
+    Observation::Scan { span, pieces }
 }
 
 #[test]
@@ -237,7 +231,7 @@ fn mapping_an_unknown_terrain_on_the_lattice_keeps_the_policies_beyond_the_scans
         for origin in [0.2, 0.65, 1.1, 1.55, 2.0] {
             let span = Interval::new(origin, origin + 1.3);
             if map
-                .observe(&scan_of(&truth, span, origin), |y| Interval::new(y, y))
+                .observe(&scan_of(&truth, span), |y| Interval::new(y, y))
                 .is_empty()
             {
                 continue;

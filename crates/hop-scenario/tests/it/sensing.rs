@@ -39,6 +39,25 @@ fn sensing_values_and_the_unknown_prior() {
 }
 
 #[test]
+fn the_map_tolerance_follows_the_height_noise_unless_given() {
+    let s = load_with(&[("sensing", "(horizon: Some(2.0))")]);
+    assert_eq!(
+        s.sensing.tolerance, 1e-6,
+        "no noise: what is sensed is taken"
+    );
+    let s = load_with(&[
+        ("sensing", "(horizon: Some(2.0))"),
+        ("disturbances", "(measurement_noise: (z: 0.01))"),
+    ]);
+    assert!((s.sensing.tolerance - 0.03).abs() < 1e-15, "three sd");
+    let s = load_with(&[
+        ("sensing", "(horizon: Some(2.0), tolerance: 0.05)"),
+        ("disturbances", "(measurement_noise: (z: 0.01))"),
+    ]);
+    assert_eq!(s.sensing.tolerance, 0.05, "given: as given");
+}
+
+#[test]
 fn bad_sensing_values_name_their_field() {
     let text = problems(&[
         (

@@ -78,7 +78,7 @@ fn touchdowns_and_scans_report_the_actual_terrain() {
     }
     let mut scans = 0;
     for (hop, o) in &c.seen {
-        let Observation::Scan { span, pieces, .. } = o else {
+        let Observation::Scan { span, pieces } = o else {
             continue;
         };
         scans += 1;
