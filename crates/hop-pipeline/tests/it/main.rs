@@ -334,6 +334,45 @@ fn every_repair_of_a_mapping_run_equals_a_rebuild() {
     }
 }
 
+/// Over unknown terrain the observed-only rule scouts at a frontier instead of stepping back:
+/// on the generated terrain of seed 23 the hopper used to hop between y = 1.85 and 2.15 in
+/// front of a hole whose far side its scan did not reach, until it ran out of hops.
+#[test]
+fn mapping_scouts_at_a_frontier_instead_of_looping() {
+    let m = unknown_terrain_mapping(23);
+    assert!(m.run.outcome.is_success(), "{:?}", m.run.outcome);
+    assert!(
+        m.log.iter().all(|h| !h.unobserved),
+        "a hop over unobserved terrain"
+    );
+}
+
+/// With the map tolerance at the noise (none here: 1 µm), small real steps are mapped: on the
+/// generated terrains of seeds 7 and 12 a step of 3-5 cm that a 0.05 m tolerance left out of the
+/// map stopped a stance shift at its foot (a crash).
+#[test]
+fn mapping_maps_the_small_steps_a_stance_shift_would_meet() {
+    for seed in [7, 12] {
+        let m = unknown_terrain_mapping(seed);
+        assert!(
+            m.run.outcome.is_success(),
+            "seed {seed}: {:?}",
+            m.run.outcome
+        );
+    }
+}
+
+/// The mapping run of `scenarios/unknown-terrain.ron` on the generated terrain of `seed`.
+fn unknown_terrain_mapping(seed: u64) -> hop_pipeline::MappingRun {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/unknown-terrain.ron");
+    let name = path.display().to_string();
+    let mut def = hop_scenario::parse(&name, &std::fs::read_to_string(&path).unwrap()).unwrap();
+    def.terrain_generator.as_mut().unwrap().seed = seed;
+    let scenario = hop_scenario::Scenario::from_def(&name, &def).unwrap();
+    let mut p = hop_pipeline::prepare(scenario, &GraphOptions::default(), &|| {}).unwrap();
+    p.simulate().mapping.unwrap()
+}
+
 /// The same on random maps: the map-error study's sensed maps (every ground piece off by
 /// `N(0, 0.1^2)`, a new map per seed), whose many small changes all over the map exercise every
 /// rule of the repair (regeneration by reach, reground flat-ground ends, touched pairs).
