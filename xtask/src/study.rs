@@ -199,34 +199,30 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
     let mut outcomes: Vec<[String; 3]> = Vec::new();
     let mut failed = Vec::new();
     for seed in args.first_seed..args.first_seed.saturating_add(args.seeds) {
-        let scenario = match &def {
-            Some(def) => {
-                let mut def = def.clone();
-                if let Some(g) = def.terrain_generator.as_mut() {
-                    g.seed = seed;
-                }
-                match hop_scenario::Scenario::from_def(&name, &def) {
-                    Ok(s) => s,
-                    Err(e) => {
-                        crate::say!("seed {seed}: the terrain of this seed: {e}");
-                        outcomes.push(std::array::from_fn(|_| "no_plan".to_string()));
-                        failed.push(seed);
-                        bar.inc(1);
-                        continue;
+        // This seed's scenario (its own terrain with --new-terrain), prepared.
+        let prepared = (|| -> anyhow::Result<hop_pipeline::Prepared> {
+            let scenario = match &def {
+                Some(def) => {
+                    let mut def = def.clone();
+                    if let Some(g) = def.terrain_generator.as_mut() {
+                        g.seed = seed;
                     }
+                    hop_scenario::Scenario::from_def(&name, &def)
+                        .context("the terrain of this seed")?
                 }
-            }
-            None => scenario.clone(),
-        };
-        let prepared = match hop_pipeline::prepare_seeded(
-            scenario.clone(),
-            seed,
-            &GraphOptions::default(),
-            &|| {},
-        ) {
+                None => scenario.clone(),
+            };
+            Ok(hop_pipeline::prepare_seeded(
+                scenario,
+                seed,
+                &GraphOptions::default(),
+                &|| {},
+            )?)
+        })();
+        let prepared = match prepared {
             Ok(p) => p,
             Err(e) => {
-                crate::say!("seed {seed}: {e}");
+                crate::say!("seed {seed}: {e:#}");
                 outcomes.push(std::array::from_fn(|_| "no_plan".to_string()));
                 failed.push(seed);
                 bar.inc(1);
@@ -235,7 +231,7 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
         };
         let disturbances = hop_sim::Disturbances {
             seed,
-            ..scenario.disturbances.clone()
+            ..prepared.scenario.disturbances.clone()
         };
         let runs = prepared.simulate_with(&disturbances);
         let mapping = runs
