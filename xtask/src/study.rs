@@ -27,7 +27,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     first_seed: u64,
     /// Write a figure of the first 20 seeds' trajectories here; default
-    /// `out/<FILE's stem>-study.svg`.
+    /// `out/<FILE's stem>-study.svg` (not for mapping studies: each seed has its own map).
     #[arg(long, value_name = "OUT.svg")]
     figure: Option<PathBuf>,
     /// A new terrain per seed: the file's `terrain_generator` with its seed set to the study's
@@ -182,6 +182,12 @@ fn slip_summary(policies: &[hop_regions::Policy], runs: &[hop_pipeline::StudyRun
 /// A new sensed map per seed (when the scenario has `sensed_error`), prepared from scratch, then
 /// the reactive, mapping and open-loop runs with that seed's disturbances.
 fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()> {
+    if let Some(figure) = &args.figure {
+        crate::say!(
+            "note: a mapping study draws no figure (each seed has its own map): {} not written",
+            figure.display()
+        );
+    }
     // With --new-terrain: the file's definition, to be validated with each seed's generator.
     let name = args.file.display().to_string();
     let def = if args.new_terrain {
