@@ -27,7 +27,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     first_seed: u64,
     /// Write a figure of the first 20 seeds' trajectories here; default
-    /// `out/<FILE's stem>-study.svg` (not for mapping studies: each seed has its own map).
+    /// `out/<FILE's stem>-study.svg` (not with `--new-terrain`: each seed has its own terrain).
     #[arg(long, value_name = "OUT.svg")]
     figure: Option<PathBuf>,
     /// A new terrain per seed: the file's `terrain_generator` with its seed set to the study's
@@ -182,9 +182,9 @@ fn slip_summary(policies: &[hop_regions::Policy], runs: &[hop_pipeline::StudyRun
 /// A new sensed map per seed (when the scenario has `sensed_error`), prepared from scratch, then
 /// the reactive, mapping and open-loop runs with that seed's disturbances.
 fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()> {
-    if let Some(figure) = &args.figure {
+    if let (true, Some(figure)) = (args.new_terrain, &args.figure) {
         crate::say!(
-            "note: a mapping study draws no figure (each seed has its own map): {} not written",
+            "note: with --new-terrain a study draws no figure (each seed has its own terrain): {} not written",
             figure.display()
         );
     }
@@ -204,6 +204,13 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
     let bar = indicatif::ProgressBar::new(args.seeds);
     let mut outcomes: Vec<[String; 3]> = Vec::new();
     let mut failed = Vec::new();
+    // The figure's runs (the first 20 seeds; one terrain only): label, path, crash point.
+    let mut drawn: Vec<(
+        &'static str,
+        Vec<hop_dynamics::Vector2>,
+        Option<hop_dynamics::Vector2>,
+    )> = Vec::new();
+    let mut first: Option<hop_pipeline::Prepared> = None;
     for seed in args.first_seed..args.first_seed.saturating_add(args.seeds) {
         // This seed's scenario (its own terrain with --new-terrain), prepared.
         let prepared = (|| -> anyhow::Result<hop_pipeline::Prepared> {
@@ -256,6 +263,25 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
             mapping,
             runs.open_loop.outcome.name().to_string(),
         ]);
+        if def.is_none() && outcomes.len() <= 20 {
+            let s = &prepared.scenario;
+            drawn.push((
+                "open_loop",
+                runs.open_loop.path.clone(),
+                crash_point(&runs.open_loop, s),
+            ));
+            drawn.push((
+                "reactive",
+                runs.reactive.path.clone(),
+                crash_point(&runs.reactive, s),
+            ));
+            if let Some(m) = &runs.mapping {
+                drawn.push(("mapping", m.run.path.clone(), crash_point(&m.run, s)));
+            }
+        }
+        if first.is_none() {
+            first = Some(prepared);
+        }
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -295,6 +321,49 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
     }
     if !failed.is_empty() {
         crate::say!("mapping failed on seeds {failed:?}");
+    }
+    if let (Some(p), false) = (&first, drawn.is_empty()) {
+        // The runs in order: open loop under reactive under mapping.
+        drawn.sort_by_key(|(label, ..)| match *label {
+            "open_loop" => 0,
+            "reactive" => 1,
+            _ => 2,
+        });
+        let s = &p.scenario;
+        let maps = if s.sensed_error > 0.0 {
+            ", a new sensed map each"
+        } else {
+            ""
+        };
+        let figure = RunFigure {
+            title: xml_text(&format!(
+                "{}: {} seeds{maps}: open loop (red), reactive (blue), mapping (pink)",
+                s.name,
+                outcomes.len().min(20)
+            )),
+            model: &p.model,
+            actual: &s.actual,
+            // Every seed has its own sensed map: none is drawn.
+            sensed: &s.actual,
+            learned: None,
+            leg_length: s.params.leg_length(),
+            trajectories: drawn
+                .iter()
+                .map(|(label, path, crash)| Trajectory {
+                    label,
+                    path,
+                    crash: *crash,
+                })
+                .collect(),
+            cross_sections: Vec::new(),
+            start: s.start,
+            goal: s.goal,
+        };
+        let path = args
+            .figure
+            .clone()
+            .unwrap_or_else(|| default_output(&args.file, "-study.svg"));
+        write_file(&path, &run_figure(&figure)?, "figure")?;
     }
     Ok(())
 }

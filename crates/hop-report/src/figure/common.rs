@@ -68,6 +68,8 @@ pub(crate) fn trajectory_colour(label: &str, position: usize) -> RGBColor {
         "reactive" => BLUE,
         "open_loop" | "open-loop" => RED,
         "ideal" => GREEN,
+        // Pink, where a run figure's fourth trajectory (the mapping run) always was.
+        "mapping" => PALETTE[3],
         _ => PALETTE[position % PALETTE.len()],
     }
 }
