@@ -99,13 +99,11 @@ impl MappingExecutive {
     pub fn new(network: Network, plan: Plan, setup: MappingSetup) -> Result<Self> {
         // The map keeps the prior's section lattice where nothing changed, so a repair keeps
         // the policies there (`Map::on_lattice`).
-        let cuts: Vec<Real> = network
-            .generated
-            .sections
-            .iter()
-            .flat_map(|s| [s.start, s.end])
-            .collect();
-        let map = Map::on_lattice(network.model.ground(), &cuts, setup.map)?;
+        let map = Map::on_lattice(
+            network.model.ground(),
+            &network.generated.sections,
+            setup.map,
+        )?;
         let index = DomainIndex::new(&network.generated.policies, &plan, 0.25);
         Ok(Self {
             setup,

@@ -25,6 +25,7 @@
 //!   belongs to, as the merged piece did.
 
 use hop_dynamics::{Interval, Real};
+use hop_regions::Section;
 use hop_sim::Observation;
 use hop_terrain::{PieceSpec, Surface, Terrain};
 
@@ -102,13 +103,16 @@ impl Map {
     }
 
     /// The map of a prior terrain kept on its section lattice (see the module docs): every ground
-    /// piece cut at the `cuts` strictly inside it (the ends of the prior's foothold sections),
-    /// each part an unchanged cell. The terrain has the same heights everywhere; the sections of
-    /// a cell are the prior's section over it, bit for bit (one section per cell when the cuts
-    /// are the sections' ends).
-    pub fn on_lattice(prior: &Terrain, cuts: &[Real], options: MapOptions) -> Result<Self> {
+    /// piece cut at the ends of the `sections` (the prior's foothold sections) strictly inside
+    /// it, each part an unchanged cell. The terrain has the same heights everywhere; each cell's
+    /// section is the prior's section over it, bit for bit.
+    pub fn on_lattice(prior: &Terrain, sections: &[Section], options: MapOptions) -> Result<Self> {
         Self::validate(options)?;
-        let mut cuts: Vec<Real> = cuts.iter().copied().filter(|c| c.is_finite()).collect();
+        let mut cuts: Vec<Real> = sections
+            .iter()
+            .flat_map(|s| [s.start, s.end])
+            .filter(|c| c.is_finite())
+            .collect();
         cuts.sort_by(Real::total_cmp);
         cuts.dedup();
         let mut pieces = Vec::with_capacity(prior.pieces().len() + cuts.len());

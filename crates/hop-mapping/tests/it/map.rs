@@ -140,26 +140,22 @@ fn stepped() -> Terrain {
     .unwrap()
 }
 
-/// The ends of the foothold sections of `t` (the cuts of the lattice).
-fn cuts(t: &Terrain) -> Vec<f64> {
+/// The foothold sections of `t` (the cells of the lattice).
+fn sections(t: &Terrain) -> Vec<hop_regions::Section> {
     let model = hop_regions::Model::new(hop_dynamics::Params::default(), t);
-    let (sections, _) = hop_regions::sections(&model, &hop_regions::GenerationParams::default());
-    sections.iter().flat_map(|s| [s.start, s.end]).collect()
+    hop_regions::sections(&model, &hop_regions::GenerationParams::default()).0
 }
 
 #[test]
 fn on_the_lattice_the_prior_is_cut_into_cells_with_the_same_sections_and_heights() {
     let prior = stepped();
-    let map = Map::on_lattice(&prior, &cuts(&prior), MapOptions::default()).unwrap();
+    let map = Map::on_lattice(&prior, &sections(&prior), MapOptions::default()).unwrap();
     // 4 + 3 cells of ground, the hole, 4 cells.
     assert_eq!(map.pieces().len(), 12);
     for y in [0.0, 0.1, 0.25, 0.99, 1.0, 1.6, 1.75, 1.9, 2.0, 2.5, 3.0] {
         assert_eq!(map.terrain().height_at(y), prior.height_at(y), "y = {y}");
     }
-    let params = hop_regions::GenerationParams::default();
-    let model = |t: &Terrain| hop_regions::Model::new(hop_dynamics::Params::default(), t);
-    let (a, _) = hop_regions::sections(&model(&prior), &params);
-    let (b, _) = hop_regions::sections(&model(map.terrain()), &params);
+    let (a, b) = (sections(&prior), sections(map.terrain()));
     let geometry = |s: &hop_regions::Section| {
         (
             s.start.to_bits(),
@@ -182,7 +178,7 @@ fn a_correction_cuts_only_the_cells_it_meets_and_unchanged_cells_stay_apart() {
         tolerance: 1e-6,
         min_piece: 0.25,
     };
-    let mut map = Map::on_lattice(&prior, &cuts(&prior), options).unwrap();
+    let mut map = Map::on_lattice(&prior, &sections(&prior), options).unwrap();
     let forward = scan(vec![
         PieceSpec::ground(0.2, 0.9, 0.0),
         PieceSpec::ground(0.9, 1.2, 0.3),

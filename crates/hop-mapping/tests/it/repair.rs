@@ -160,26 +160,24 @@ fn the_repaired_graph_equals_the_graph_built_from_scratch() {
 fn repaired_as_rebuilt(name: &str, net: &Network, map: &Map) -> (Network, RepairStats) {
     let params = GenerationParams::default();
     let options = GraphOptions::default();
-    {
-        let (repaired, stats) = repair(net, map.terrain(), &params, &options).unwrap();
-        let scratch = Network::build(
-            Model::new(Params::default(), map.terrain()),
-            &params,
-            &options,
-        )
-        .unwrap();
-        println!(
-            "{name}: {} regenerated, {} reground, {} kept; {} edges searched again, {} kept; {:?}",
-            stats.regenerated,
-            stats.reground,
-            stats.kept,
-            stats.edges_recomputed,
-            stats.edges_kept,
-            stats.time
-        );
-        assert_same(name, &repaired, &scratch);
-        (repaired, stats)
-    }
+    let (repaired, stats) = repair(net, map.terrain(), &params, &options).unwrap();
+    let scratch = Network::build(
+        Model::new(Params::default(), map.terrain()),
+        &params,
+        &options,
+    )
+    .unwrap();
+    println!(
+        "{name}: {} regenerated, {} reground, {} kept; {} edges searched again, {} kept; {:?}",
+        stats.regenerated,
+        stats.reground,
+        stats.kept,
+        stats.edges_recomputed,
+        stats.edges_kept,
+        stats.time
+    );
+    assert_same(name, &repaired, &scratch);
+    (repaired, stats)
 }
 
 /// `truth` seen over `span`: its pieces clipped to the span.
@@ -211,19 +209,13 @@ fn mapping_an_unknown_terrain_on_the_lattice_keeps_the_policies_beyond_the_scans
         |t: &Terrain| Network::build(Model::new(Params::default(), t), &params, &options).unwrap();
     let first = build(&prior);
     let n = first.generated.policies.len();
-    let cuts: Vec<f64> = first
-        .generated
-        .sections
-        .iter()
-        .flat_map(|s| [s.start, s.end])
-        .collect();
     let options_map = MapOptions {
         tolerance: 0.05,
         min_piece: params.section_length,
     };
     let mut totals = Vec::new();
     for mut map in [
-        Map::on_lattice(&prior, &cuts, options_map).unwrap(),
+        Map::on_lattice(&prior, &first.generated.sections, options_map).unwrap(),
         Map::new(&prior, options_map).unwrap(),
     ] {
         let mut net = first.clone();
