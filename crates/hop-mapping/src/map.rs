@@ -83,16 +83,7 @@ impl Map {
     /// The map of a prior terrain (gaps become explicit holes).
     pub fn new(prior: &Terrain, options: MapOptions) -> Result<Self> {
         Self::validate(options)?;
-        let pieces: Vec<PieceSpec> = prior
-            .pieces()
-            .iter()
-            .map(|p| PieceSpec {
-                start: p.start,
-                end: p.end,
-                height: p.height,
-                surface: p.surface,
-            })
-            .collect();
+        let pieces: Vec<PieceSpec> = prior.pieces().iter().map(|&p| p.into()).collect();
         Ok(Self {
             terrain: prior.clone(),
             cells: vec![false; pieces.len()],
@@ -130,9 +121,7 @@ impl Map {
             }
             pieces.push(PieceSpec {
                 start,
-                end: p.end,
-                height: p.height,
-                surface: p.surface,
+                ..PieceSpec::from(*p)
             });
             cells.push(is_ground);
         }

@@ -78,6 +78,18 @@ impl Piece {
     }
 }
 
+impl From<Piece> for PieceSpec {
+    /// The piece as it would be given (a map piece, or a piece to write back).
+    fn from(p: Piece) -> Self {
+        Self {
+            start: p.start,
+            end: p.end,
+            height: p.height,
+            surface: p.surface,
+        }
+    }
+}
+
 /// What a descending arc meets first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ContactKind {

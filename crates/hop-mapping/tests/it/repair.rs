@@ -186,11 +186,10 @@ fn scan_of(truth: &Terrain, span: Interval) -> Observation {
         .pieces()
         .iter()
         .filter(|p| p.end > span.lo && p.start < span.hi)
-        .map(|p| PieceSpec {
+        .map(|&p| PieceSpec {
             start: p.start.max(span.lo),
             end: p.end.min(span.hi),
-            height: p.height,
-            surface: p.surface,
+            ..p.into()
         })
         .collect();
     Observation::Scan { span, pieces }

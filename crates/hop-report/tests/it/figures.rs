@@ -130,11 +130,11 @@ fn run_figure_draws_the_mapping_runs_final_map_where_it_is_still_wrong() {
             [
                 hop_terrain::PieceSpec {
                     end: mid,
-                    ..spec(p)
+                    ..(*p).into()
                 },
                 hop_terrain::PieceSpec {
                     start: mid,
-                    ..spec(p)
+                    ..(*p).into()
                 },
             ]
         })
@@ -164,15 +164,6 @@ fn run_figure_draws_the_mapping_runs_final_map_where_it_is_still_wrong() {
     check_svg(&svg);
     assert!(svg.contains("map at the end"));
     assert!(!draw(&same).contains("map at the end"));
-}
-
-fn spec(p: &hop_terrain::Piece) -> hop_terrain::PieceSpec {
-    hop_terrain::PieceSpec {
-        start: p.start,
-        end: p.end,
-        height: p.height,
-        surface: p.surface,
-    }
 }
 
 #[test]

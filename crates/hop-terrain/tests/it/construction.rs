@@ -236,7 +236,8 @@ fn a_terrain_cut_into_parts_and_joined_again_answers_every_query_the_same() {
     for _ in 0..200 {
         let t = random_terrain(&mut rng);
         let mut cut = Vec::new();
-        for p in t.pieces() {
+        for &p in t.pieces() {
+            let whole = PieceSpec::from(p);
             let mut start = p.start;
             for _ in 0..(rng.next_u64() % 4) {
                 let at = rng.range(start, p.end);
@@ -244,18 +245,12 @@ fn a_terrain_cut_into_parts_and_joined_again_answers_every_query_the_same() {
                     cut.push(PieceSpec {
                         start,
                         end: at,
-                        height: p.height,
-                        surface: p.surface,
+                        ..whole
                     });
                     start = at;
                 }
             }
-            cut.push(PieceSpec {
-                start,
-                end: p.end,
-                height: p.height,
-                surface: p.surface,
-            });
+            cut.push(PieceSpec { start, ..whole });
         }
         let parts = Terrain::new(&cut).unwrap();
         let joined = parts.joined();
