@@ -231,9 +231,6 @@ impl Map {
         let mut cells = Vec::with_capacity(out.capacity());
         let mut changes = Vec::new();
         let min_piece = self.options.min_piece;
-        let same = |a: &PieceSpec, b: Option<&PieceSpec>| {
-            b.is_some_and(|b| b.surface == a.surface && b.height == a.height)
-        };
         for (i, p) in self.pieces.iter().enumerate() {
             let (mut a, mut b) = (p.start.max(lo), p.end.min(hi));
             if b - a <= SLIVER || !differs(p) {
@@ -245,10 +242,12 @@ impl Map {
             // (otherwise it joins the neighbouring cell of its height, in `rebuild`).
             let cell = self.cells[i];
             let before = i.checked_sub(1).and_then(|j| self.pieces.get(j));
-            if a - p.start < min_piece && !(cell && same(p, before)) {
+            if a - p.start < min_piece && !(cell && before.is_some_and(|q| level(p, q))) {
                 a = p.start;
             }
-            if p.end - b < min_piece && !(cell && same(p, self.pieces.get(i + 1))) {
+            if p.end - b < min_piece
+                && !(cell && self.pieces.get(i + 1).is_some_and(|q| level(p, q)))
+            {
                 b = p.end;
             }
             if a - p.start > SLIVER {
@@ -314,7 +313,7 @@ impl Map {
                     (false, true) => short(m),
                     (true, true) => false,
                 };
-                if joins && m.surface == p.surface && m.height == p.height {
+                if joins && level(m, p) {
                     m.end = p.end;
                     *m_cell = false;
                     continue;
@@ -332,18 +331,22 @@ impl Map {
 
     /// The length of the run of pieces of piece `i`'s surface and height around it.
     fn run_length(&self, i: usize) -> Real {
-        let p = self.pieces[i];
-        let same = |q: &PieceSpec| q.surface == p.surface && q.height == p.height;
+        let p = &self.pieces[i];
         let first = self.pieces[..i]
             .iter()
-            .rposition(|q| !same(q))
+            .rposition(|q| !level(p, q))
             .map_or(0, |j| j + 1);
         let last = self.pieces[i + 1..]
             .iter()
-            .position(|q| !same(q))
+            .position(|q| !level(p, q))
             .map_or(self.pieces.len(), |j| i + 1 + j);
         self.pieces[last - 1].end - self.pieces[first].start
     }
+}
+
+/// Two pieces of the same surface and height (neighbours of one run; they merge).
+fn level(a: &PieceSpec, b: &PieceSpec) -> bool {
+    a.surface == b.surface && a.height == b.height
 }
 
 /// The stretches where two terrains differ in height or surface (off the map included), each
