@@ -238,26 +238,22 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
                 SENSED_LINE.stroke_width(1),
             )?;
         }
-        // What the mapping run's map still had wrong at the end (in its trajectory's colour;
-        // stretches under a micrometre, round-off of piece ends, left out).
+        // What the mapping run's map still had wrong at the end (in the mapping colour;
+        // stretches under a micrometre, round-off of piece ends, left out: an outline runs left
+        // to right, so its extent is from its first point to its last).
         let learned = fig
             .learned
             .map(|m| {
                 let mut lines = common::differing_outline(fig.actual, m);
                 lines.retain(|line| {
-                    let ys = line.iter().map(|p| p.0);
-                    let (lo, hi) = ys.fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), y| {
-                        (lo.min(y), hi.max(y))
-                    });
-                    hi - lo > 1e-6
+                    line.first()
+                        .zip(line.last())
+                        .is_some_and(|(a, b)| b.0 - a.0 > 1e-6)
                 });
                 lines
             })
             .filter(|lines| !lines.is_empty())
-            .map(|lines| {
-                let position = fig.trajectories.iter().position(|t| t.label == "mapping");
-                (lines, trajectory_colour("mapping", position.unwrap_or(0)))
-            });
+            .map(|lines| (lines, trajectory_colour("mapping", 0)));
         if let Some((lines, colour)) = &learned {
             common::draw_dashed(&mut chart, lines, &view, colour.stroke_width(2))?;
         }
