@@ -40,17 +40,17 @@ pub struct Args {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.file)?;
     check_study_steps(&scenario, args.seeds)?;
-    if args.new_terrain
-        && !(scenario.controller == hop_scenario::ControllerKind::Mapping
-            || scenario.sensed_error > 0.0)
-    {
+    // A new map per seed (and, with --new-terrain, a new terrain) needs a plan per seed.
+    let per_seed_map =
+        scenario.sensed_error > 0.0 || scenario.controller == hop_scenario::ControllerKind::Mapping;
+    if per_seed_map {
+        return map_study(args, scenario);
+    }
+    if args.new_terrain {
         anyhow::bail!(
             "{}: --new-terrain is for mapping studies (controller: Mapping or sensed_error)",
             args.file.display()
         );
-    }
-    if scenario.sensed_error > 0.0 || scenario.controller == hop_scenario::ControllerKind::Mapping {
-        return map_study(args, scenario);
     }
     let bar = progress_bar(policy_estimate(&scenario), "prepares graph");
     let prepared = prepare(scenario, &GraphOptions::default(), &|| bar.inc(1))?;
@@ -103,15 +103,29 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             crash: crash_point(&r.reactive, &prepared.scenario),
         });
     }
+    let title = format!(
+        "{}: {} seeds, reactive (blue) and open loop (red)",
+        s.name,
+        shown.len()
+    );
+    write_study_figure(args, &prepared.model, s, &s.sensed, &title, trajectories)
+}
+
+/// Writes a study's figure (to `--figure`, else `out/<FILE's stem>-study.svg`): the runs over the
+/// scenario's actual terrain, with `sensed` dashed where it differs, no cross sections.
+fn write_study_figure(
+    args: &Args,
+    model: &hop_regions::Model,
+    s: &hop_scenario::Scenario,
+    sensed: &hop_terrain::Terrain,
+    title: &str,
+    trajectories: Vec<Trajectory<'_>>,
+) -> anyhow::Result<()> {
     let figure = RunFigure {
-        title: xml_text(&format!(
-            "{}: {} seeds, reactive (blue) and open loop (red)",
-            s.name,
-            shown.len()
-        )),
-        model: &prepared.model,
+        title: xml_text(title),
+        model,
         actual: &s.actual,
-        sensed: &s.sensed,
+        sensed,
         learned: None,
         leg_length: s.params.leg_length(),
         trajectories,
@@ -210,7 +224,8 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
         Vec<hop_dynamics::Vector2>,
         Option<hop_dynamics::Vector2>,
     )> = Vec::new();
-    let mut first: Option<hop_pipeline::Prepared> = None;
+    // The first seed's model and scenario, for the figure.
+    let mut first: Option<(hop_regions::Model, hop_scenario::Scenario)> = None;
     for seed in args.first_seed..args.first_seed.saturating_add(args.seeds) {
         // This seed's scenario (its own terrain with --new-terrain), prepared.
         let prepared = (|| -> anyhow::Result<hop_pipeline::Prepared> {
@@ -265,6 +280,9 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
         ]);
         if def.is_none() && outcomes.len() <= 20 {
             let s = &prepared.scenario;
+            if first.is_none() {
+                first = Some((prepared.model.clone(), s.clone()));
+            }
             drawn.push((
                 "open_loop",
                 runs.open_loop.path.clone(),
@@ -278,9 +296,6 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
             if let Some(m) = &runs.mapping {
                 drawn.push(("mapping", m.run.path.clone(), crash_point(&m.run, s)));
             }
-        }
-        if first.is_none() {
-            first = Some(prepared);
         }
         bar.inc(1);
     }
@@ -322,48 +337,33 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
     if !failed.is_empty() {
         crate::say!("mapping failed on seeds {failed:?}");
     }
-    if let (Some(p), false) = (&first, drawn.is_empty()) {
+    if let Some((model, s)) = &first {
         // The runs in order: open loop under reactive under mapping.
         drawn.sort_by_key(|(label, ..)| match *label {
             "open_loop" => 0,
             "reactive" => 1,
             _ => 2,
         });
-        let s = &p.scenario;
         let maps = if s.sensed_error > 0.0 {
             ", a new sensed map each"
         } else {
             ""
         };
-        let figure = RunFigure {
-            title: xml_text(&format!(
-                "{}: {} seeds{maps}: open loop (red), reactive (blue), mapping (pink)",
-                s.name,
-                outcomes.len().min(20)
-            )),
-            model: &p.model,
-            actual: &s.actual,
-            // Every seed has its own sensed map: none is drawn.
-            sensed: &s.actual,
-            learned: None,
-            leg_length: s.params.leg_length(),
-            trajectories: drawn
-                .iter()
-                .map(|(label, path, crash)| Trajectory {
-                    label,
-                    path,
-                    crash: *crash,
-                })
-                .collect(),
-            cross_sections: Vec::new(),
-            start: s.start,
-            goal: s.goal,
-        };
-        let path = args
-            .figure
-            .clone()
-            .unwrap_or_else(|| default_output(&args.file, "-study.svg"));
-        write_file(&path, &run_figure(&figure)?, "figure")?;
+        let title = format!(
+            "{}: {} seeds{maps}: open loop (red), reactive (blue), mapping (pink)",
+            s.name,
+            outcomes.len().min(20)
+        );
+        let trajectories = drawn
+            .iter()
+            .map(|(label, path, crash)| Trajectory {
+                label,
+                path,
+                crash: *crash,
+            })
+            .collect();
+        // Every seed has its own sensed map: none is drawn.
+        write_study_figure(args, model, s, &s.actual, &title, trajectories)?;
     }
     Ok(())
 }
