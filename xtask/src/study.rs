@@ -191,6 +191,23 @@ fn slip_summary(policies: &[hop_regions::Policy], runs: &[hop_pipeline::StudyRun
         quantiles(landed.iter().copied().filter(|&d| d > 0.0).collect()),
         quantiles(ahead.iter().map(|a| a.abs()).collect()),
     );
+    let recovering: Vec<_> = runs
+        .iter()
+        .map(|r| {
+            let rows = hop_report::slip_hop_rows(&r.reactive, policies);
+            (rows.iter().filter(|h| h.recovery).count(), &r.reactive)
+        })
+        .filter(|(n, _)| *n > 0)
+        .collect();
+    crate::say!(
+        "  recovery hops: {} in {} runs, of which {} reached the goal",
+        recovering.iter().map(|(n, _)| n).sum::<usize>(),
+        recovering.len(),
+        recovering
+            .iter()
+            .filter(|(_, run)| run.outcome == Outcome::ReachedGoal)
+            .count(),
+    );
 }
 
 /// A new sensed map per seed (when the scenario has `sensed_error`), prepared from scratch, then

@@ -177,6 +177,19 @@ impl<'a> Executive<'a> {
             .max_by(Real::total_cmp)
     }
 
+    /// The instance [`Executive::select`] picks at `x`, as its priority and the safety depth of
+    /// `x` in its domain ([`Policy::safety_depth`]); `None` when no domain holds `x`.
+    pub fn selected_at(&self, x: &Apex) -> Option<(Real, Real)> {
+        let id = self.select(x)?;
+        let priority = self.plan.instance(id)?.priority;
+        Some((priority, self.policies[id].safety_depth(self.model, x)))
+    }
+
+    /// The plan deployed.
+    pub fn plan(&self) -> &Plan {
+        self.plan
+    }
+
     /// `true` when `id` has a goal instance (priority 0, preparing no other policy).
     pub fn is_goal_instance(&self, id: usize) -> bool {
         self.plan.instance(id).is_some_and(|i| i.prepares.is_none())

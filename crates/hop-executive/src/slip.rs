@@ -23,6 +23,15 @@
 //! ground that is not where the map says); failing that it takes the deepest such hand-over
 //! found, failing that the smallest miss of a control that hops on the gait's map, and failing
 //! that the deadbeat's control.
+//!
+//! Recovery hops (on by default, [`SlipGait::with_recovery`]): where the method would end, at an
+//! apex no domain holds, a search over the whole control limits for a next apex in a domain of
+//! the plan ([`HandOver::selected_at`]) over the whole ground band: a depth of at least
+//! [`SlipGait::HAND_OVER_MARGIN`] first, then the lowest priority, then the deepest. The same
+//! search replaces the hand-over search's choice when nothing handed over over the band and
+//! either that choice is at risk (its next apex, as mapped, is in no domain, or its hop fails on
+//! the gait's map with the ground as mapped or moved by the band) or the recovery, with the
+//! margin, lands at a lower priority than the running instance's.
 
 use hop_dynamics::{Apex, Params, Real, Vector2, Vector3};
 use hop_sim::{Command, Controller, FnController, SlipCommand};
@@ -42,6 +51,18 @@ pub trait HandOver {
     fn is_goal_instance(&self, _from: usize) -> bool {
         false
     }
+
+    /// Where a recovery hop's next apex `x` would land in the plan: the priority of the instance
+    /// the controller would select at `x` and the safety depth of `x` in its domain; `None` when
+    /// no domain holds `x` (the default: no recovery).
+    fn selected_at(&self, _x: &Apex) -> Option<(Real, Real)> {
+        None
+    }
+
+    /// The priority of `id`'s instance (`None` when it has none, the default).
+    fn priority(&self, _id: usize) -> Option<Real> {
+        None
+    }
 }
 
 impl HandOver for Executive<'_> {
@@ -51,6 +72,14 @@ impl HandOver for Executive<'_> {
 
     fn is_goal_instance(&self, from: usize) -> bool {
         Executive::is_goal_instance(self, from)
+    }
+
+    fn selected_at(&self, x: &Apex) -> Option<(Real, Real)> {
+        Executive::selected_at(self, x)
+    }
+
+    fn priority(&self, id: usize) -> Option<Real> {
+        self.plan().instance(id).map(|i| i.priority)
     }
 }
 
@@ -158,6 +187,8 @@ pub struct SlipGait<C> {
     options: DeadbeatOptions,
     terrain: Option<Terrain>,
     ground_band: Real,
+    recovery: bool,
+    recoveries: usize,
     solves: Vec<DeadbeatSolution>,
 }
 
@@ -178,6 +209,8 @@ impl<C> SlipGait<C> {
             options: DeadbeatOptions::default(),
             terrain: None,
             ground_band: Self::GROUND_BAND,
+            recovery: true,
+            recoveries: 0,
             solves: Vec::new(),
         }
     }
@@ -202,6 +235,18 @@ impl<C> SlipGait<C> {
             0.0
         };
         self
+    }
+
+    /// Recovery hops on (the default) or off: at an apex no domain holds, a hop whose next apex
+    /// lies in a domain of the plan (module doc), instead of ending the run without a policy.
+    pub fn with_recovery(mut self, on: bool) -> Self {
+        self.recovery = on;
+        self
+    }
+
+    /// Recovery hops made.
+    pub fn recoveries(&self) -> usize {
+        self.recoveries
     }
 
     /// The wrapped controller.
@@ -292,6 +337,32 @@ impl<C: HandOver> SlipGait<C> {
         })
     }
 
+    /// The recovery hop at `measured`, which no domain holds (module doc); `None` when recovery
+    /// is off or no control found takes the next apex into a domain.
+    fn recover(&mut self, measured: &Apex) -> Option<Command> {
+        if !self.recovery {
+            return None;
+        }
+        let found = self.recovery_search(measured)?;
+        let control = self.slip.clamp(&found.control());
+        tracing::info!(
+            ?measured,
+            next = ?found.apex,
+            priority = found.priority,
+            depth = found.depth,
+            "SLIP recovery hop"
+        );
+        self.recoveries += 1;
+        let mut command = Command::slip(control);
+        command.slip = Some(SlipCommand {
+            control,
+            residual: Real::NAN,
+            iterations: 0,
+            recovery: true,
+        });
+        Some(command)
+    }
+
     /// The search for a control whose next apex hands over (module doc), from the deadbeat's
     /// best `start`; `None` when no control found hands over at all.
     fn hand_over_search(
@@ -304,36 +375,100 @@ impl<C: HandOver> SlipGait<C> {
     ) -> Option<Candidate> {
         let margin = self.margin(from);
         let a = self.slip.limits.touchdown_angle;
+        // Touchdown angle around the deadbeat's.
+        let phi = ((start.x.x - 0.3).max(a.lo), (start.x.x + 0.3).min(a.hi));
+        self.grid_and_compass(
+            phi,
+            13,
+            Some(start),
+            |x| self.candidate(measured, goal, ground, from, x),
+            |new, old| new.better(old, margin),
+            |c| c.depth.is_some() || c.miss.is_finite(),
+            |c| c.x,
+        )
+    }
+
+    /// The recovery search (module doc): the control whose next apex, over the ground as mapped
+    /// and moved by the ground band, lies in a domain of the plan at least
+    /// [`Self::HAND_OVER_MARGIN`] deep, at the lowest priority (nearest the goal); failing that
+    /// the deepest such apex. `None` without a gait map or when no control found reaches a domain.
+    fn recovery_search(&self, measured: &Apex) -> Option<Recovery> {
+        self.terrain.as_ref()?;
+        let a = self.slip.limits.touchdown_angle;
+        self.grid_and_compass(
+            (a.lo, a.hi),
+            25,
+            None,
+            |x| self.recovery_candidate(measured, x),
+            |new, old| new.better(old, Self::HAND_OVER_MARGIN),
+            |_| true,
+            |r| r.x,
+        )
+    }
+
+    /// A recovery candidate: the worst priority and depth over the ground band of where the
+    /// control `x` (`phi`, `ln K_c`, `ln K_d`) takes the next apex; `None` when any of the three
+    /// apexes is in no domain or the hop fails on the gait's map.
+    fn recovery_candidate(&self, measured: &Apex, x: Vector3) -> Option<Recovery> {
+        let u = SlipControl::new(x.x, x.y.exp(), x.z.exp());
+        let apex = self.gait_map(measured, &u, 0.0)?;
+        let (mut priority, mut depth) = self.inner.selected_at(&apex)?;
+        if self.ground_band > 0.0 {
+            for dz in [-self.ground_band, self.ground_band] {
+                let moved = self.gait_map_moved(measured, &u, 0.0, dz)?;
+                let (p, d) = self.inner.selected_at(&moved)?;
+                priority = priority.max(p);
+                depth = depth.min(d);
+            }
+        }
+        Some(Recovery {
+            x,
+            apex,
+            priority,
+            depth,
+        })
+    }
+
+    /// A search over the SLIP controls `(phi, ln K_c, ln K_d)`: a grid of `phi_count` touchdown
+    /// angles over `phi` by 5 by 5 stiffnesses over their limits, then a compass search around the
+    /// best grid point, halving the step six times. `better(new, old)` orders the candidates that
+    /// `eval` gives, `start` is the one to beat, and the search gives up (`None`) when the best
+    /// after the grid is not `viable`.
+    #[allow(clippy::too_many_arguments)]
+    fn grid_and_compass<T: Copy>(
+        &self,
+        phi: (Real, Real),
+        phi_count: usize,
+        start: Option<T>,
+        eval: impl Fn(Vector3) -> Option<T>,
+        better: impl Fn(&T, &T) -> bool,
+        viable: impl Fn(&T) -> bool,
+        at: impl Fn(&T) -> Vector3,
+    ) -> Option<T> {
         let k = self.slip.limits.stiffness;
-        let lo = Vector3::new(a.lo, k.lo.ln(), k.lo.ln());
-        let hi = Vector3::new(a.hi, k.hi.ln(), k.hi.ln());
-        let mut best = start;
-        // Grid: touchdown angle around the deadbeat's, stiffnesses over their limits.
-        const PHI: usize = 13;
+        let lo = Vector3::new(self.slip.limits.touchdown_angle.lo, k.lo.ln(), k.lo.ln());
+        let hi = Vector3::new(self.slip.limits.touchdown_angle.hi, k.hi.ln(), k.hi.ln());
         const K: usize = 5;
-        let phi_lo = (start.x.x - 0.3).max(lo.x);
-        let phi_hi = (start.x.x + 0.3).min(hi.x);
-        for i in 0..PHI {
-            let phi = phi_lo + (phi_hi - phi_lo) * i as Real / (PHI - 1) as Real;
+        debug_assert!(phi_count >= 2, "a grid of at least two touchdown angles");
+        let (phi_lo, phi_hi) = phi;
+        let mut best = start;
+        for i in 0..phi_count {
+            let phi = phi_lo + (phi_hi - phi_lo) * i as Real / (phi_count - 1) as Real;
             for c in 0..K {
                 for d in 0..K {
                     let kc = lo.y + (hi.y - lo.y) * c as Real / (K - 1) as Real;
                     let kd = lo.z + (hi.z - lo.z) * d as Real / (K - 1) as Real;
-                    if let Some(cand) =
-                        self.candidate(measured, goal, ground, from, Vector3::new(phi, kc, kd))
-                        && cand.better(&best, margin)
+                    if let Some(cand) = eval(Vector3::new(phi, kc, kd))
+                        && best.as_ref().is_none_or(|b| better(&cand, b))
                     {
-                        best = cand;
+                        best = Some(cand);
                     }
                 }
             }
         }
-        if best.depth.is_none() && !best.miss.is_finite() {
-            return None;
-        }
-        // Compass search around the best grid point, halving the step.
+        let mut best = best.filter(&viable)?;
         let mut step = Vector3::new(
-            (phi_hi - phi_lo) / (PHI - 1) as Real,
+            (phi_hi - phi_lo) / (phi_count - 1) as Real,
             (hi.y - lo.y) / (K - 1) as Real,
             (hi.z - lo.z) / (K - 1) as Real,
         ) * 0.5;
@@ -343,11 +478,10 @@ impl<C: HandOver> SlipGait<C> {
                 improved = false;
                 for axis in 0..3 {
                     for sign in [-1.0, 1.0] {
-                        let mut x = best.x;
+                        let mut x = at(&best);
                         x[axis] += sign * step[axis];
-                        let x = x.clamp(lo, hi);
-                        if let Some(cand) = self.candidate(measured, goal, ground, from, x)
-                            && cand.better(&best, margin)
+                        if let Some(cand) = eval(x.clamp(lo, hi))
+                            && better(&cand, &best)
                         {
                             best = cand;
                             improved = true;
@@ -361,14 +495,49 @@ impl<C: HandOver> SlipGait<C> {
     }
 }
 
+/// A recovery candidate: a control, its next apex over the ground as mapped, and the worst
+/// priority and safety depth over the ground band of the domains its next apexes land in.
+#[derive(Debug, Clone, Copy)]
+struct Recovery {
+    x: Vector3,
+    apex: Apex,
+    priority: Real,
+    depth: Real,
+}
+
+impl Recovery {
+    /// The control `(phi, exp x.y, exp x.z)`.
+    fn control(&self) -> SlipControl {
+        SlipControl::new(self.x.x, self.x.y.exp(), self.x.z.exp())
+    }
+
+    /// `true` when `self` is better than `other`: a depth of at least `margin` beats a smaller
+    /// one; between two with the margin, the lower priority (nearer the goal), then the deeper;
+    /// between two without, the deeper.
+    fn better(&self, other: &Recovery, margin: Real) -> bool {
+        match (self.depth >= margin, other.depth >= margin) {
+            (true, false) => true,
+            (false, true) => false,
+            (true, true) => {
+                self.priority < other.priority
+                    || (self.priority == other.priority && self.depth > other.depth)
+            }
+            (false, false) => self.depth > other.depth,
+        }
+    }
+}
+
 impl<C: Controller + HandOver> Controller for SlipGait<C> {
     fn decide(&mut self, measured: &Apex) -> Option<Command> {
-        let mut command = self.inner.decide(measured)?;
+        let Some(mut command) = self.inner.decide(measured) else {
+            return self.recover(measured);
+        };
         let (Some(goal), Some(surface)) = (command.goal, command.surface) else {
             return Some(command);
         };
         let ground = surface - self.params.leg_length();
         let start = hop_slip::from_ball(&self.params, &self.slip, measured, &command.control);
+        let mut recovery = false;
         let mut solution = hop_slip::solve(
             &self.params,
             &self.slip,
@@ -412,6 +581,7 @@ impl<C: Controller + HandOver> Controller for SlipGait<C> {
             };
             solution.apex = deadbeat.miss.is_finite().then_some(deadbeat.apex);
             solution.residual = deadbeat.miss;
+            let mut hand_over = deadbeat.depth;
             if deadbeat.miss > self.options.tolerance
                 && let Some(best) = self.hand_over_search(measured, &goal, ground, from, deadbeat)
             {
@@ -420,6 +590,34 @@ impl<C: Controller + HandOver> Controller for SlipGait<C> {
                         .clamp(&SlipControl::new(best.x.x, best.x.y.exp(), best.x.z.exp()));
                 solution.apex = Some(best.apex);
                 solution.residual = best.miss;
+                hand_over = best.depth;
+            }
+            // No control near the deadbeat's hands over over the whole ground band: a recovery
+            // hop (into a domain over the whole band) when it makes progress along the plan,
+            // or whatever its priority when the chosen control is at risk: its next apex, as
+            // mapped, lies in no domain, or its hop fails on the gait's map with the ground as
+            // mapped or moved by the band (a foot in a hole, off the map, on a wall's face).
+            if self.recovery && hand_over.is_none() {
+                let at_risk = !solution.residual.is_finite()
+                    || solution
+                        .apex
+                        .is_none_or(|a| self.inner.selected_at(&a).is_none())
+                    || [-self.ground_band, self.ground_band].iter().any(|&dz| {
+                        self.gait_map_moved(measured, &solution.control, ground, dz)
+                            .is_none()
+                    });
+                let current = self.inner.priority(from);
+                if let Some(found) = self.recovery_search(measured).filter(|r| {
+                    at_risk
+                        || (r.depth >= Self::HAND_OVER_MARGIN
+                            && current.is_some_and(|p| r.priority < p))
+                }) {
+                    self.recoveries += 1;
+                    solution.control = self.slip.clamp(&found.control());
+                    solution.apex = Some(found.apex);
+                    solution.residual = (found.apex.to_vec3() - goal.to_vec3()).abs().max_element();
+                    recovery = true;
+                }
             }
         }
         self.solves.push(solution);
@@ -427,6 +625,7 @@ impl<C: Controller + HandOver> Controller for SlipGait<C> {
             control: solution.control,
             residual: solution.residual,
             iterations: solution.iterations,
+            recovery,
         });
         Some(command)
     }

@@ -370,8 +370,9 @@ impl Prepared {
                 (run, executive.decisions().to_vec())
             }
             Plant::Slip(slip) => {
-                let mut gait =
-                    SlipGait::new(executive, s.params, slip).with_terrain(s.sensed.clone());
+                let mut gait = SlipGait::new(executive, s.params, slip)
+                    .with_terrain(s.sensed.clone())
+                    .with_recovery(s.slip_recovery);
                 let run = simulate_plant(
                     &s.params,
                     &s.plant,

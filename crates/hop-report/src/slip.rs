@@ -30,6 +30,8 @@ pub struct SlipHopRow {
     pub foot_ahead: Option<Real>,
     /// Stance duration, s.
     pub stance: Option<Real>,
+    /// A recovery hop of the gait controller (`hop_sim::SlipCommand::recovery`).
+    pub recovery: bool,
 }
 
 /// The rows of a SLIP run (empty for a ball run).
@@ -57,7 +59,11 @@ pub fn slip_hop_rows(run: &Run, policies: &[Policy]) -> Vec<SlipHopRow> {
             hop: i,
             policy: policy.map(|p| p.name().to_string()),
             miss,
-            residual: command.and_then(|c| c.slip).map(|s| s.residual),
+            // A recovery hop without a goal point has no residual (NaN).
+            residual: command
+                .and_then(|c| c.slip)
+                .map(|s| s.residual)
+                .filter(|r| !r.is_nan()),
             iterations: command.and_then(|c| c.slip).map(|s| s.iterations),
             control: Some([
                 slip.control.touchdown_angle,
@@ -68,6 +74,7 @@ pub fn slip_hop_rows(run: &Run, policies: &[Policy]) -> Vec<SlipHopRow> {
             outside_section: outside,
             foot_ahead: record.touchdown.map(|b| slip.foot.x - b.x),
             stance: landed.then_some(slip.stance_duration),
+            recovery: command.and_then(|c| c.slip).is_some_and(|s| s.recovery),
         });
     }
     rows
@@ -81,7 +88,8 @@ fn sci(x: Option<Real>) -> String {
     x.map_or("-".to_string(), |v| format!("{v:.1e}"))
 }
 
-/// The SLIP hop table as text (empty for a ball run).
+/// The SLIP hop table as text (empty for a ball run); a recovery hop's policy is marked `*`
+/// (`recovery` when no policy was selected).
 pub fn slip_hop_table(run: &Run, policies: &[Policy]) -> String {
     let rows = slip_hop_rows(run, policies);
     if rows.is_empty() {
@@ -110,7 +118,12 @@ pub fn slip_hop_table(run: &Run, policies: &[Policy]) -> String {
             out,
             "{:>3} {:<10} {:>8} {:>8} {:>4} {:>7.3} {:>6.0} {:>6.0} {:>7} {:>7} {:>7} {:>6}",
             r.hop,
-            r.policy.as_deref().unwrap_or("-"),
+            match (&r.policy, r.recovery) {
+                (Some(name), true) => format!("{name}*"),
+                (Some(name), false) => name.clone(),
+                (None, true) => "recovery".to_string(),
+                (None, false) => "-".to_string(),
+            },
             sci(r.miss),
             sci(r.residual),
             r.iterations.map_or("-".to_string(), |n| n.to_string()),
@@ -122,6 +135,12 @@ pub fn slip_hop_table(run: &Run, policies: &[Policy]) -> String {
             opt(r.foot_ahead, 3),
             r.stance
                 .map_or("-".to_string(), |t| format!("{:.0}ms", t * 1e3)),
+        );
+    }
+    if rows.iter().any(|r| r.recovery) {
+        let _ = writeln!(
+            out,
+            "  * recovery hop: the next apex aimed into a domain of the plan, not at G_s"
         );
     }
     out

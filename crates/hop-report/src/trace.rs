@@ -154,6 +154,10 @@ pub struct TraceSlip {
     pub iterations: Option<usize>,
     /// Ground height the gait controller solved for, `null` when unknown.
     pub planned_ground: Num,
+    /// A recovery hop of the gait controller (its next apex aimed into a domain of the plan,
+    /// not at the goal point); `false` when absent (older traces).
+    #[serde(default)]
+    pub recovery: bool,
 }
 
 /// One run of the trace.
@@ -269,6 +273,7 @@ impl TraceRun {
                         residual: solve.and_then(|c| num(c.residual)),
                         iterations: solve.map(|c| c.iterations),
                         planned_ground: s.planned_ground.and_then(num),
+                        recovery: r.command.and_then(|c| c.slip).is_some_and(|c| c.recovery),
                     }
                 }),
             })

@@ -49,6 +49,9 @@ pub struct Scenario {
     /// For a SLIP plant: derive the policies' control limits from what the SLIP reaches
     /// (`hop_pipeline::slip_generation`) instead of using `generation`'s (default `false`).
     pub slip_policy_limits: bool,
+    /// For a SLIP plant: the gait controller makes recovery hops (`hop_executive::SlipGait::
+    /// with_recovery`; default `true`, ignored for the ball).
+    pub slip_recovery: bool,
     /// The controller of the closed-loop run.
     pub controller: ControllerKind,
     /// What is sensed and how the map follows (`sensor` all off without a `sensing` section).

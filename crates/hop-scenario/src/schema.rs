@@ -154,7 +154,8 @@ impl GeneratorDef {
     }
 }
 
-/// `plant: Ball` or `plant: Slip(stiffness: .., damping: .., limits: (..), min_leg_fraction: ..)`;
+/// `plant: Ball` or `plant: Slip(stiffness: .., damping: .., limits: (..), min_leg_fraction: ..,
+/// policy_limits: .., recovery: ..)`;
 /// every field of `Slip` defaults on its own (`hop_slip::SlipParams::default()`).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
 #[serde(rename = "Plant", deny_unknown_fields)]
@@ -181,7 +182,16 @@ pub enum PlantDef {
         /// terrain this empties too many goal sets to plan).
         #[serde(default)]
         policy_limits: PolicyLimitsDef,
+        /// Recovery hops of the gait controller (default `true`): at an apex no domain holds, or
+        /// when the chosen control would end the run, a hop into a domain of the plan
+        /// (`docs/slip.md`, "Recovery hops"); `false` is the method as is.
+        #[serde(default = "default_true")]
+        recovery: bool,
     },
+}
+
+fn default_true() -> bool {
+    true
 }
 
 /// Where a SLIP plant's policy limits come from.

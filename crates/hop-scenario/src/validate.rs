@@ -327,6 +327,13 @@ fn build(
                 ..
             }
         ),
+        slip_recovery: !matches!(
+            def.plant,
+            PlantDef::Slip {
+                recovery: false,
+                ..
+            }
+        ),
     }
 }
 

@@ -31,6 +31,9 @@ pub struct SlipCommand {
     pub residual: Real,
     /// Gauss-Newton iterations of the deadbeat (0 for a replayed control).
     pub iterations: usize,
+    /// A recovery hop: no policy's domain held the measured apex, and the control aims the next
+    /// apex into the domain of any instance instead of at a goal point.
+    pub recovery: bool,
 }
 
 impl Command {
@@ -69,6 +72,7 @@ impl Command {
                 control,
                 residual: 0.0,
                 iterations: 0,
+                recovery: false,
             }),
         }
     }

@@ -2,6 +2,7 @@
 
 mod banded;
 mod gate;
+mod recovery;
 
 use std::path::Path;
 

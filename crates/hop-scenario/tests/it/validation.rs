@@ -400,7 +400,9 @@ fn slip_plant_defaults_load() {
         hop_sim::Plant::Slip(hop_slip::SlipParams::default())
     );
     assert!(!scenario.slip_policy_limits);
+    assert!(scenario.slip_recovery);
     let derived = load_with(&[("plant", "Slip(policy_limits: Derived)")]);
     assert!(derived.slip_policy_limits);
+    assert!(!load_with(&[("plant", "Slip(recovery: false)")]).slip_recovery);
     assert_eq!(load_with(&[]).plant, hop_sim::Plant::Ball);
 }
