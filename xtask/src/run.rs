@@ -118,6 +118,18 @@ fn print_report(p: &Prepared, runs: &Runs) {
         }
     }
     if let Some(m) = &runs.mapping {
+        // Its policy ids change at every repair: the names are the executive's own record.
+        let mut rows = hop_report::slip_hop_rows_by(&m.run, |_, _| None);
+        if !rows.is_empty() {
+            for r in &mut rows {
+                r.policy = m.names.get(r.hop).and_then(|(name, _)| name.clone());
+            }
+            crate::say!();
+            crate::say!(
+                "SLIP hops of the mapping run (miss: |apex - G_s|; resid: deadbeat on the map; outside: not kept, the policies change at repairs):"
+            );
+            crate::say!("{}", hop_report::slip_hop_table_of(&rows).trim_end());
+        }
         print_mapping(p, m);
     }
 }

@@ -84,6 +84,71 @@ impl DomainIndex {
     }
 }
 
+/// A deployed plan's queries: its policies and model, the plan and a [`DomainIndex`] over it
+/// (what [`Executive`] answers with, and any executive that keeps its own plan).
+#[derive(Debug, Clone, Copy)]
+pub struct PlanView<'a> {
+    /// The planner's model.
+    pub model: &'a Model,
+    /// The policies the plan was made over.
+    pub policies: &'a [Policy],
+    /// The plan.
+    pub plan: &'a Plan,
+    /// The index over the plan's instances.
+    pub index: &'a DomainIndex,
+}
+
+impl PlanView<'_> {
+    /// The highest-priority instance whose domain holds `x`, through the index.
+    pub fn select(&self, x: &Apex) -> Option<usize> {
+        self.index
+            .candidates(x.y)
+            .iter()
+            .copied()
+            .find(|&id| self.holds(id, x))
+    }
+
+    /// `x` is in the domain of policy `id` (exact).
+    pub fn holds(&self, id: usize, x: &Apex) -> bool {
+        self.policies.get(id).is_some_and(|p| {
+            p.domain_box().is_some_and(|b| b.contains(x)) && p.domain_contains(self.model, x)
+        })
+    }
+
+    /// How safely the apex `x` hands over from the instance of `from` to a later one: the largest
+    /// [`Policy::safety_depth`] over the instances whose domain holds `x` and whose priority is
+    /// lower than `from`'s (for a goal instance, priority 0, any goal instance); `None` when no
+    /// such domain holds `x`. `x` in one of them makes the next hop progress along the plan.
+    pub fn hand_over_depth(&self, from: usize, x: &Apex) -> Option<Real> {
+        let current = self.plan.instance(from)?.priority;
+        self.index
+            .candidates(x.y)
+            .iter()
+            .copied()
+            .filter(|&id| {
+                self.plan
+                    .instance(id)
+                    .is_some_and(|i| i.priority < current || (current <= 0.0 && i.priority <= 0.0))
+            })
+            .filter(|&id| self.holds(id, x))
+            .map(|id| self.policies[id].safety_depth(self.model, x))
+            .max_by(Real::total_cmp)
+    }
+
+    /// The instance [`PlanView::select`] picks at `x`, as its priority and the safety depth of
+    /// `x` in its domain ([`Policy::safety_depth`]); `None` when no domain holds `x`.
+    pub fn selected_at(&self, x: &Apex) -> Option<(Real, Real)> {
+        let id = self.select(x)?;
+        let priority = self.plan.instance(id)?.priority;
+        Some((priority, self.policies[id].safety_depth(self.model, x)))
+    }
+
+    /// `true` when `id` has a goal instance (priority 0, preparing no other policy).
+    pub fn is_goal_instance(&self, id: usize) -> bool {
+        self.plan.instance(id).is_some_and(|i| i.prepares.is_none())
+    }
+}
+
 /// What the executive chose at one apex.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Decision {
@@ -120,13 +185,19 @@ impl<'a> Executive<'a> {
         }
     }
 
+    /// The plan's queries over this executive's index.
+    pub fn view(&self) -> PlanView<'_> {
+        PlanView {
+            model: self.model,
+            policies: self.policies,
+            plan: self.plan,
+            index: &self.index,
+        }
+    }
+
     /// The highest-priority instance whose domain holds `measured`, through the index.
     pub fn select(&self, measured: &Apex) -> Option<usize> {
-        self.index
-            .candidates(measured.y)
-            .iter()
-            .copied()
-            .find(|&id| self.holds(id, measured))
+        self.view().select(measured)
     }
 
     /// The same choice by a plain scan of the whole order (the reference for tests).
@@ -135,13 +206,7 @@ impl<'a> Executive<'a> {
             .order()
             .iter()
             .copied()
-            .find(|&id| self.holds(id, measured))
-    }
-
-    fn holds(&self, id: usize, x: &Apex) -> bool {
-        self.policies.get(id).is_some_and(|p| {
-            p.domain_box().is_some_and(|b| b.contains(x)) && p.domain_contains(self.model, x)
-        })
+            .find(|&id| self.view().holds(id, measured))
     }
 
     /// The full decision at `measured`: instance, goal point, priority and control.
@@ -157,32 +222,14 @@ impl<'a> Executive<'a> {
         })
     }
 
-    /// How safely the apex `x` hands over from the instance of `from` to a later one: the largest
-    /// [`Policy::safety_depth`] over the instances whose domain holds `x` and whose priority is
-    /// lower than `from`'s (for a goal instance, priority 0, any goal instance); `None` when no
-    /// such domain holds `x`. `x` in one of them makes the next hop progress along the plan.
+    /// [`PlanView::hand_over_depth`].
     pub fn hand_over_depth(&self, from: usize, x: &Apex) -> Option<Real> {
-        let current = self.plan.instance(from)?.priority;
-        self.index
-            .candidates(x.y)
-            .iter()
-            .copied()
-            .filter(|&id| {
-                self.plan
-                    .instance(id)
-                    .is_some_and(|i| i.priority < current || (current <= 0.0 && i.priority <= 0.0))
-            })
-            .filter(|&id| self.holds(id, x))
-            .map(|id| self.policies[id].safety_depth(self.model, x))
-            .max_by(Real::total_cmp)
+        self.view().hand_over_depth(from, x)
     }
 
-    /// The instance [`Executive::select`] picks at `x`, as its priority and the safety depth of
-    /// `x` in its domain ([`Policy::safety_depth`]); `None` when no domain holds `x`.
+    /// [`PlanView::selected_at`].
     pub fn selected_at(&self, x: &Apex) -> Option<(Real, Real)> {
-        let id = self.select(x)?;
-        let priority = self.plan.instance(id)?.priority;
-        Some((priority, self.policies[id].safety_depth(self.model, x)))
+        self.view().selected_at(x)
     }
 
     /// The plan deployed.
@@ -192,7 +239,7 @@ impl<'a> Executive<'a> {
 
     /// `true` when `id` has a goal instance (priority 0, preparing no other policy).
     pub fn is_goal_instance(&self, id: usize) -> bool {
-        self.plan.instance(id).is_some_and(|i| i.prepares.is_none())
+        self.view().is_goal_instance(id)
     }
 
     /// Every decision taken through the [`Controller`] interface, in order (`None`: no policy).

@@ -37,5 +37,5 @@
 mod executive;
 mod slip;
 
-pub use executive::{Decision, DomainIndex, Executive, OpenLoop};
+pub use executive::{Decision, DomainIndex, Executive, OpenLoop, PlanView};
 pub use slip::{HandOver, SlipGait, SlipOpenLoop, sensed_hop};

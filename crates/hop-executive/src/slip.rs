@@ -34,11 +34,11 @@
 //! margin, lands at a lower priority than the running instance's.
 
 use hop_dynamics::{Apex, Params, Real, Vector2, Vector3};
-use hop_sim::{Command, Controller, FnController, SlipCommand};
+use hop_sim::{Command, Controller, FnController, Observation, SlipCommand};
 use hop_slip::{DeadbeatOptions, DeadbeatSolution, SlipControl, SlipParams, apex_map};
 use hop_terrain::{ContactKind, Terrain};
 
-use crate::Executive;
+use crate::{Executive, PlanView};
 
 /// Where a next apex hands over to: the depth of the best later domain holding it.
 pub trait HandOver {
@@ -63,23 +63,48 @@ pub trait HandOver {
     fn priority(&self, _id: usize) -> Option<Real> {
         None
     }
+
+    /// The terrain the gait should judge hops over, when the controller keeps its own (a mapping
+    /// executive's current map): it takes the place of [`SlipGait::with_terrain`]'s. `None` (the
+    /// default): the gait's own.
+    fn gait_terrain(&self) -> Option<&Terrain> {
+        None
+    }
+}
+
+impl HandOver for PlanView<'_> {
+    fn hand_over_depth(&self, from: usize, x: &Apex) -> Option<Real> {
+        PlanView::hand_over_depth(self, from, x)
+    }
+
+    fn is_goal_instance(&self, from: usize) -> bool {
+        PlanView::is_goal_instance(self, from)
+    }
+
+    fn selected_at(&self, x: &Apex) -> Option<(Real, Real)> {
+        PlanView::selected_at(self, x)
+    }
+
+    fn priority(&self, id: usize) -> Option<Real> {
+        self.plan.instance(id).map(|i| i.priority)
+    }
 }
 
 impl HandOver for Executive<'_> {
     fn hand_over_depth(&self, from: usize, x: &Apex) -> Option<Real> {
-        Executive::hand_over_depth(self, from, x)
+        self.view().hand_over_depth(from, x)
     }
 
     fn is_goal_instance(&self, from: usize) -> bool {
-        Executive::is_goal_instance(self, from)
+        self.view().is_goal_instance(from)
     }
 
     fn selected_at(&self, x: &Apex) -> Option<(Real, Real)> {
-        Executive::selected_at(self, x)
+        self.view().selected_at(x)
     }
 
     fn priority(&self, id: usize) -> Option<Real> {
-        self.plan().instance(id).map(|i| i.priority)
+        HandOver::priority(&self.view(), id)
     }
 }
 
@@ -254,6 +279,11 @@ impl<C> SlipGait<C> {
         &self.inner
     }
 
+    /// The wrapped controller, the gait dropped.
+    pub fn into_inner(self) -> C {
+        self.inner
+    }
+
     /// Every deadbeat solve made, in order.
     pub fn solves(&self) -> &[DeadbeatSolution] {
         &self.solves
@@ -270,6 +300,12 @@ impl<C: HandOver> SlipGait<C> {
         }
     }
 
+    /// The gait's map: the inner controller's ([`HandOver::gait_terrain`]), else the one given
+    /// ([`SlipGait::with_terrain`]), else none (flat ground).
+    fn map(&self) -> Option<&Terrain> {
+        self.inner.gait_terrain().or(self.terrain.as_ref())
+    }
+
     /// The next apex from `measured` with `u` as the gait sees it: over the sensed terrain when
     /// it has one ([`sensed_hop`]), else over flat ground at `ground`.
     fn gait_map(&self, measured: &Apex, u: &SlipControl, ground: Real) -> Option<Apex> {
@@ -284,7 +320,7 @@ impl<C: HandOver> SlipGait<C> {
         ground: Real,
         dz: Real,
     ) -> Option<Apex> {
-        match &self.terrain {
+        match self.map() {
             Some(t) if dz == 0.0 => sensed_hop(&self.params, &self.slip, t, measured, u),
             Some(t) => sensed_hop(&self.params, &self.slip, &t.shifted(0.0, dz), measured, u),
             None => apex_map(&self.params, &self.slip, measured, u, ground + dz),
@@ -393,7 +429,7 @@ impl<C: HandOver> SlipGait<C> {
     /// [`Self::HAND_OVER_MARGIN`] deep, at the lowest priority (nearest the goal); failing that
     /// the deepest such apex. `None` without a gait map or when no control found reaches a domain.
     fn recovery_search(&self, measured: &Apex) -> Option<Recovery> {
-        self.terrain.as_ref()?;
+        self.map()?;
         let a = self.slip.limits.touchdown_angle;
         self.grid_and_compass(
             (a.lo, a.hi),
@@ -528,6 +564,11 @@ impl Recovery {
 }
 
 impl<C: Controller + HandOver> Controller for SlipGait<C> {
+    /// What was sensed goes to the inner controller (a mapping executive updates its map).
+    fn observe(&mut self, observation: &Observation) {
+        self.inner.observe(observation);
+    }
+
     fn decide(&mut self, measured: &Apex) -> Option<Command> {
         let Some(mut command) = self.inner.decide(measured) else {
             return self.recover(measured);
@@ -557,7 +598,7 @@ impl<C: Controller + HandOver> Controller for SlipGait<C> {
             let x = Vector3::new(u.touchdown_angle, u.compression.ln(), u.decompression.ln());
             // The deadbeat's control as the gait's map sees it (over the sensed terrain the
             // foot may land elsewhere, or the hop fail: then it is no hand-over at all).
-            let deadbeat = match &self.terrain {
+            let deadbeat = match self.map() {
                 None => Candidate {
                     x,
                     apex: flat,

@@ -11,11 +11,12 @@ use std::time::{Duration, Instant};
 use hop_dynamics::flight::touchdown;
 use hop_dynamics::map::{liftoff_position, liftoff_velocity};
 use hop_dynamics::{Apex, Interval, Real};
-use hop_executive::{Decision, DomainIndex};
+use hop_executive::{Decision, DomainIndex, HandOver, PlanView};
 use hop_graph::GraphOptions;
 use hop_planner::{Plan, PlannerOptions};
 use hop_regions::GenerationParams;
 use hop_sim::{Command, Controller, Observation};
+use hop_terrain::Terrain;
 
 use crate::Result;
 use crate::map::{Map, MapOptions};
@@ -116,6 +117,16 @@ impl MappingExecutive {
             decisions: Vec::new(),
             names: Vec::new(),
             last_priority: None,
+        })
+    }
+
+    /// The current plan's queries (`None` when planning failed on the current map).
+    pub fn view(&self) -> Option<PlanView<'_>> {
+        Some(PlanView {
+            model: &self.network.model,
+            policies: &self.network.generated.policies,
+            plan: self.plan.as_ref()?,
+            index: &self.index,
         })
     }
 
@@ -393,6 +404,34 @@ impl Controller for MappingExecutive {
             .push((decision.and_then(|d| name(d.policy)), next));
         self.decisions.push(decision);
         self.last_priority = decision.map(|d| d.priority);
-        decision.map(|d| Command::with_policy(d.control, d.policy))
+        decision.map(|d| Command {
+            goal: Some(d.goal),
+            surface: policies.get(d.policy).map(|p| p.surface_height()),
+            ..Command::with_policy(d.control, d.policy)
+        })
+    }
+}
+
+/// What a SLIP gait asks of the plan ([`hop_executive::SlipGait`]): the current plan's answers
+/// over the current network, and the current map as the gait's map.
+impl HandOver for MappingExecutive {
+    fn hand_over_depth(&self, from: usize, x: &Apex) -> Option<Real> {
+        self.view()?.hand_over_depth(from, x)
+    }
+
+    fn is_goal_instance(&self, from: usize) -> bool {
+        self.view().is_some_and(|v| v.is_goal_instance(from))
+    }
+
+    fn selected_at(&self, x: &Apex) -> Option<(Real, Real)> {
+        self.view()?.selected_at(x)
+    }
+
+    fn priority(&self, id: usize) -> Option<Real> {
+        self.plan.as_ref()?.instance(id).map(|i| i.priority)
+    }
+
+    fn gait_terrain(&self) -> Option<&Terrain> {
+        Some(self.map.terrain())
     }
 }

@@ -64,6 +64,7 @@ fn main() {
     };
     let run = hop_sim::simulate_sensing(
         &s.params,
+        &s.plant,
         &s.actual,
         s.start,
         &mut rec,

@@ -323,16 +323,32 @@ impl Prepared {
     /// map options are invalid (validation rules them out).
     pub fn mapping_run(&self, disturbances: &Disturbances) -> Option<MappingRun> {
         let s = &self.scenario;
-        let mut executive = self.mapping_executive()?;
-        let run = simulate_sensing(
-            &s.params,
-            &s.actual,
-            s.start,
-            &mut executive,
-            disturbances,
-            &s.sim,
-            &s.sensing.sensor,
-        );
+        let executive = self.mapping_executive()?;
+        let simulate = |controller: &mut dyn hop_sim::Controller| {
+            simulate_sensing(
+                &s.params,
+                &s.plant,
+                &s.actual,
+                s.start,
+                controller,
+                disturbances,
+                &s.sim,
+                &s.sensing.sensor,
+            )
+        };
+        // For a SLIP the gait controller realises the executive's goal points, judging hops
+        // over the executive's current map (`HandOver::gait_terrain`).
+        let (run, executive) = match s.plant {
+            Plant::Ball => {
+                let mut executive = executive;
+                (simulate(&mut executive), executive)
+            }
+            Plant::Slip(slip) => {
+                let mut gait =
+                    SlipGait::new(executive, s.params, slip).with_recovery(s.slip_recovery);
+                (simulate(&mut gait), gait.into_inner())
+            }
+        };
         Some(MappingRun {
             run,
             log: executive.log().to_vec(),

@@ -34,17 +34,24 @@ pub struct SlipHopRow {
     pub recovery: bool,
 }
 
-/// The rows of a SLIP run (empty for a ball run).
+/// The rows of a SLIP run (empty for a ball run), its policy ids those of `policies`.
 pub fn slip_hop_rows(run: &Run, policies: &[Policy]) -> Vec<SlipHopRow> {
+    slip_hop_rows_by(run, |_, id| policies.get(id))
+}
+
+/// [`slip_hop_rows`] with the policy of each apex looked up by `policy(apex index, id)` (a
+/// mapping run renumbers its policies at every repair).
+pub fn slip_hop_rows_by<'p>(
+    run: &Run,
+    policy: impl Fn(usize, usize) -> Option<&'p Policy>,
+) -> Vec<SlipHopRow> {
     let mut rows = Vec::new();
     for (i, record) in run.apexes.iter().enumerate() {
         let Some(slip) = &record.slip else {
             continue;
         };
         let command = record.command;
-        let policy = command
-            .and_then(|c| c.policy)
-            .and_then(|id| policies.get(id));
+        let policy = command.and_then(|c| c.policy).and_then(|id| policy(i, id));
         let next = run.apexes.get(i + 1).filter(|_| record.liftoff.is_some());
         let miss = match (command.and_then(|c| c.goal), next) {
             (Some(goal), Some(n)) => Some(n.state.max_abs_diff(&goal)),
@@ -91,7 +98,11 @@ fn sci(x: Option<Real>) -> String {
 /// The SLIP hop table as text (empty for a ball run); a recovery hop's policy is marked `*`
 /// (`recovery` when no policy was selected).
 pub fn slip_hop_table(run: &Run, policies: &[Policy]) -> String {
-    let rows = slip_hop_rows(run, policies);
+    slip_hop_table_of(&slip_hop_rows(run, policies))
+}
+
+/// The table of `rows` ([`slip_hop_table`]).
+pub fn slip_hop_table_of(rows: &[SlipHopRow]) -> String {
     if rows.is_empty() {
         return String::new();
     }
@@ -112,7 +123,7 @@ pub fn slip_hop_table(run: &Run, policies: &[Policy]) -> String {
         "ahead",
         "stance"
     );
-    for r in &rows {
+    for r in rows {
         let [phi, kc, kd] = r.control.unwrap_or([Real::NAN; 3]);
         let _ = writeln!(
             out,

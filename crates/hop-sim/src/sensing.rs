@@ -66,9 +66,19 @@ pub(crate) fn touchdown(
     sigma: Real,
     rng: &mut ChaCha8Rng,
 ) -> Observation {
+    foot_contact(y, virtual_height - leg_length, sigma, rng)
+}
+
+/// The touchdown observation of a foot that met the ground at `(y, height)` (the SLIP's).
+pub(crate) fn foot_contact(
+    y: Real,
+    height: Real,
+    sigma: Real,
+    rng: &mut ChaCha8Rng,
+) -> Observation {
     Observation::Touchdown {
         y,
-        height: noisy(virtual_height - leg_length, sigma, rng),
+        height: noisy(height, sigma, rng),
     }
 }
 

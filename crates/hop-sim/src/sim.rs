@@ -108,11 +108,14 @@ pub fn simulate_plant(
     )
 }
 
-/// [`simulate`] with the hopper sensing the terrain: after each touchdown on ground the
-/// controller observes the contact height, and at each apex, before it decides, the forward scan
-/// (see [`Sensing`]). With `Sensing::default()` this is `simulate`.
+/// [`simulate_plant`] with the hopper sensing the terrain: after each touchdown on ground the
+/// controller observes the contact height (the SLIP's after its bounce, at the foot), and at
+/// each apex, before it decides, the forward scan (see [`Sensing`]). With `Sensing::default()`
+/// this is `simulate_plant`.
+#[allow(clippy::too_many_arguments)]
 pub fn simulate_sensing(
     params: &Params,
+    plant: &Plant,
     actual_ground: &Terrain,
     start: Apex,
     controller: &mut dyn Controller,
@@ -122,7 +125,7 @@ pub fn simulate_sensing(
 ) -> Run {
     simulate_full(
         params,
-        &Plant::Ball,
+        plant,
         actual_ground,
         start,
         controller,
@@ -133,7 +136,7 @@ pub fn simulate_sensing(
 }
 
 /// The one simulation loop behind [`simulate`], [`simulate_plant`] and [`simulate_sensing`]
-/// (the SLIP's bounce reports no touchdown height: its sensing is the forward scan only).
+/// (the SLIP's touchdown observation is the foot's contact, reported after its bounce).
 #[allow(clippy::too_many_arguments)]
 fn simulate_full(
     params: &Params,
@@ -231,6 +234,15 @@ fn simulate_full(
                 hop,
             ) {
                 Ok((next, time)) => {
+                    if let (true, Some(stance)) = (sensing.touchdown, &record.slip) {
+                        let felt = sensing::foot_contact(
+                            stance.foot.x,
+                            stance.foot.y,
+                            height_noise,
+                            &mut sensing_rng,
+                        );
+                        controller.observe(&felt);
+                    }
                     run.apexes.push(record);
                     apex = next;
                     apex_time = time;

@@ -306,6 +306,7 @@ fn run_checked(p: &Prepared) -> (hop_sim::Run, usize) {
     };
     let run = hop_sim::simulate_sensing(
         &s.params,
+        &s.plant,
         &s.actual,
         s.start,
         &mut checked,

@@ -54,6 +54,7 @@ fn touchdowns_and_scans_report_the_actual_terrain() {
     let mut c = recorder();
     let run = simulate_sensing(
         &params(),
+        &hop_sim::Plant::Ball,
         &actual,
         Apex::new(0.2, 1.0, 0.5),
         &mut c,
@@ -127,6 +128,7 @@ fn sensing_changes_nothing_of_the_run() {
     let mut c = recorder();
     let sensed = simulate_sensing(
         &params(),
+        &hop_sim::Plant::Ball,
         &actual,
         start,
         &mut c,
@@ -149,4 +151,69 @@ fn sensing_changes_nothing_of_the_run() {
         .collect();
     assert!(errors.iter().any(|e| *e != 0.0));
     assert!(errors.iter().all(|e| e.abs() < 0.05), "{errors:?}");
+}
+
+/// A SLIP feels the ground where its foot stands: one touchdown observation per completed
+/// stance, at the foot's position and the actual height there, before the next decision.
+#[test]
+fn a_slip_feels_the_ground_under_its_foot() {
+    let actual = world();
+    let slip = hop_slip::SlipParams::default();
+    let sensing = Sensing {
+        touchdown: true,
+        horizon: None,
+    };
+    struct SlipRecorder {
+        hops: usize,
+        seen: Vec<(usize, Observation)>,
+    }
+    impl Controller for SlipRecorder {
+        fn decide(&mut self, _measured: &Apex) -> Option<Command> {
+            if self.hops == 5 {
+                return None;
+            }
+            self.hops += 1;
+            Some(Command::slip(hop_slip::SlipControl::new(
+                0.03, 4000.0, 4000.0,
+            )))
+        }
+        fn observe(&mut self, observation: &Observation) {
+            self.seen.push((self.hops, observation.clone()));
+        }
+    }
+    let mut c = SlipRecorder {
+        hops: 0,
+        seen: Vec::new(),
+    };
+    let run = simulate_sensing(
+        &params(),
+        &hop_sim::Plant::Slip(slip),
+        &actual,
+        Apex::new(0.2, 1.0, 0.5),
+        &mut c,
+        &Disturbances::default(),
+        &config(6, 1e-3),
+        &sensing,
+    );
+    let feet: Vec<_> = run
+        .apexes
+        .iter()
+        .filter(|a| a.liftoff.is_some())
+        .filter_map(|a| a.slip.as_ref().map(|s| s.foot))
+        .collect();
+    assert!(feet.len() >= 3, "{:?}", run.outcome);
+    assert_eq!(c.seen.len(), feet.len());
+    for (k, ((after, o), foot)) in c.seen.iter().zip(&feet).enumerate() {
+        // Observed after hop k's decision, before hop k + 1's.
+        assert_eq!(*after, k + 1);
+        let Observation::Touchdown { y, height } = o else {
+            panic!("a touchdown, not {o:?}");
+        };
+        assert_eq!(*y, foot.x);
+        assert_eq!(*height, foot.y);
+        assert!(
+            (height - actual.height_at(*y)).abs() < 1e-9,
+            "{y}: {height}"
+        );
+    }
 }
