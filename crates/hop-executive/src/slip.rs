@@ -424,6 +424,20 @@ impl<C: HandOver> SlipGait<C> {
         )
     }
 
+    /// The chosen control of `solution` would end the run: its next apex, as mapped, lies in no
+    /// domain (or its hop fails on the gait's map), or its hop fails with the ground moved by
+    /// the band (a foot in a hole, off the map, on a wall's face).
+    fn at_risk(&self, measured: &Apex, solution: &DeadbeatSolution, ground: Real) -> bool {
+        !solution.residual.is_finite()
+            || solution
+                .apex
+                .is_none_or(|a| self.inner.selected_at(&a).is_none())
+            || [-self.ground_band, self.ground_band].iter().any(|&dz| {
+                self.gait_map_moved(measured, &solution.control, ground, dz)
+                    .is_none()
+            })
+    }
+
     /// The recovery search (module doc): the control whose next apex, over the ground as mapped
     /// and moved by the ground band, lies in a domain of the plan at least
     /// [`Self::HAND_OVER_MARGIN`] deep, at the lowest priority (nearest the goal); failing that
@@ -639,14 +653,7 @@ impl<C: Controller + HandOver> Controller for SlipGait<C> {
             // mapped, lies in no domain, or its hop fails on the gait's map with the ground as
             // mapped or moved by the band (a foot in a hole, off the map, on a wall's face).
             if self.recovery && hand_over.is_none() {
-                let at_risk = !solution.residual.is_finite()
-                    || solution
-                        .apex
-                        .is_none_or(|a| self.inner.selected_at(&a).is_none())
-                    || [-self.ground_band, self.ground_band].iter().any(|&dz| {
-                        self.gait_map_moved(measured, &solution.control, ground, dz)
-                            .is_none()
-                    });
+                let at_risk = self.at_risk(measured, &solution, ground);
                 let current = self.inner.priority(from);
                 if let Some(found) = self.recovery_search(measured).filter(|r| {
                     at_risk
