@@ -40,7 +40,7 @@ use hop_planner::Plan;
 use hop_regions::{Generated, GenerationParams, Model};
 use hop_scenario::ControllerKind;
 use hop_scenario::Scenario;
-use hop_sim::{Disturbances, Plant, Run, simulate, simulate_plant, simulate_sensing};
+use hop_sim::{Disturbances, Plant, Run, Sensing, World, simulate};
 use hop_slip::DerivedLimits;
 use hop_slip::SlipControl;
 use hop_terrain::{PieceSpec, Surface, Terrain};
@@ -325,16 +325,15 @@ impl Prepared {
         let s = &self.scenario;
         let executive = self.mapping_executive()?;
         let simulate = |controller: &mut dyn hop_sim::Controller| {
-            simulate_sensing(
-                &s.params,
-                &s.plant,
-                &s.actual,
-                s.start,
-                controller,
+            World {
+                params: &s.params,
+                plant: &s.plant,
+                ground: &s.actual,
                 disturbances,
-                &s.sim,
-                &s.sensing.sensor,
-            )
+                config: &s.sim,
+                sensing: &s.sensing.sensor,
+            }
+            .run(s.start, controller)
         };
         // For a SLIP the gait controller realises the executive's goal points, judging hops
         // over the executive's current map (`HandOver::gait_terrain`).
@@ -389,15 +388,15 @@ impl Prepared {
                 let mut gait = SlipGait::new(executive, s.params, slip)
                     .with_terrain(s.sensed.clone())
                     .with_recovery(s.slip_recovery);
-                let run = simulate_plant(
-                    &s.params,
-                    &s.plant,
-                    terrain,
-                    s.start,
-                    &mut gait,
+                let run = World {
+                    params: &s.params,
+                    plant: &s.plant,
+                    ground: terrain,
                     disturbances,
-                    &s.sim,
-                );
+                    config: &s.sim,
+                    sensing: &Sensing::default(),
+                }
+                .run(s.start, &mut gait);
                 (run, gait.inner().decisions().to_vec())
             }
         }
@@ -413,15 +412,15 @@ impl Prepared {
                     OpenPlan::Ball(_) => Vec::new(),
                 };
                 let mut open = SlipOpenLoop::new(controls, slip);
-                simulate_plant(
-                    &s.params,
-                    &s.plant,
-                    &s.actual,
-                    s.start,
-                    &mut open,
+                World {
+                    params: &s.params,
+                    plant: &s.plant,
+                    ground: &s.actual,
                     disturbances,
-                    &s.sim,
-                )
+                    config: &s.sim,
+                    sensing: &Sensing::default(),
+                }
+                .run(s.start, &mut open)
             }
             Plant::Ball => {
                 let controls = match plan {

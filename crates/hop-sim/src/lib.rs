@@ -21,6 +21,29 @@
 //! let run = simulate(&Params::default(), &ground, start, &mut controller, &Disturbances::default(), &config);
 //! assert_eq!(run.hops(), 3);
 //! ```
+//!
+//! A SLIP, or a hopper that senses the terrain, runs in a [`World`]:
+//!
+//! ```
+//! use hop_dynamics::{Apex, Params};
+//! use hop_sim::{Command, Disturbances, FnController, Plant, Sensing, SimConfig, World};
+//! use hop_slip::{SlipControl, SlipParams};
+//! use hop_terrain::{PieceSpec, Terrain};
+//! let ground = Terrain::new(&[PieceSpec::ground(0.0, 5.0, 0.0)]).unwrap();
+//! let world = World {
+//!     params: &Params::default(),
+//!     plant: &Plant::Slip(SlipParams::default()),
+//!     ground: &ground,
+//!     disturbances: &Disturbances::default(),
+//!     config: &SimConfig { max_hops: 3, ..SimConfig::default() },
+//!     sensing: &Sensing { touchdown: true, horizon: None },
+//! };
+//! // Hop in place with the neutral SLIP control.
+//! let neutral = SlipParams::default().neutral();
+//! let mut controller = FnController(move |_: &Apex| Some(Command::slip(neutral)));
+//! let run = world.run(Apex::new(1.0, 1.2, 0.0), &mut controller);
+//! assert_eq!(run.hops(), 3);
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
@@ -47,4 +70,4 @@ pub use plant::Plant;
 pub use random::WindForce;
 pub use run::{ApexRecord, CrashCause, Outcome, Run, SlipRecord};
 pub use sensing::{Observation, Sensing};
-pub use sim::{simulate, simulate_plant, simulate_sensing};
+pub use sim::{World, simulate};

@@ -67,314 +67,285 @@ pub fn simulate(
     disturbances: &Disturbances,
     config: &SimConfig,
 ) -> Run {
-    simulate_full(
+    World {
         params,
-        &Plant::Ball,
-        actual_ground,
-        start,
-        controller,
+        plant: &Plant::Ball,
+        ground: actual_ground,
         disturbances,
         config,
-        &Sensing::default(),
-    )
-}
-
-/// Simulates `plant` on the real terrain `actual_ground` from the apex `start` (at `t = 0`).
-///
-/// For [`Plant::Ball`] this is [`simulate`]. For [`Plant::Slip`] the apex loop (goal test,
-/// measurement, controller, hop limit) is the same and the bounce is the SLIP's (see the
-/// `slip` module): the leg swings to the commanded touchdown angle at the apex, the foot's
-/// descent is integrated to its contact with the real terrain, the stance is integrated around
-/// the foot against the real terrain, and the ascent (the leg held at its liftoff geometry) to
-/// the apex.
-pub fn simulate_plant(
-    params: &Params,
-    plant: &Plant,
-    actual_ground: &Terrain,
-    start: Apex,
-    controller: &mut dyn Controller,
-    disturbances: &Disturbances,
-    config: &SimConfig,
-) -> Run {
-    simulate_full(
-        params,
-        plant,
-        actual_ground,
-        start,
-        controller,
-        disturbances,
-        config,
-        &Sensing::default(),
-    )
-}
-
-/// [`simulate_plant`] with the hopper sensing the terrain: after each touchdown on ground the
-/// controller observes the contact height (the SLIP's after its bounce, at the foot), and at
-/// each apex, before it decides, the forward scan (see [`Sensing`]). With `Sensing::default()`
-/// this is `simulate_plant`.
-#[allow(clippy::too_many_arguments)]
-pub fn simulate_sensing(
-    params: &Params,
-    plant: &Plant,
-    actual_ground: &Terrain,
-    start: Apex,
-    controller: &mut dyn Controller,
-    disturbances: &Disturbances,
-    config: &SimConfig,
-    sensing: &Sensing,
-) -> Run {
-    simulate_full(
-        params,
-        plant,
-        actual_ground,
-        start,
-        controller,
-        disturbances,
-        config,
-        sensing,
-    )
-}
-
-/// The one simulation loop behind [`simulate`], [`simulate_plant`] and [`simulate_sensing`]
-/// (the SLIP's touchdown observation is the foot's contact, reported after its bounce).
-#[allow(clippy::too_many_arguments)]
-fn simulate_full(
-    params: &Params,
-    plant: &Plant,
-    actual_ground: &Terrain,
-    start: Apex,
-    controller: &mut dyn Controller,
-    disturbances: &Disturbances,
-    config: &SimConfig,
-    sensing: &Sensing,
-) -> Run {
-    let mut run = Run {
-        apexes: Vec::new(),
-        outcome: Outcome::OutOfHops,
-        path: Vec::new(),
-    };
-    if let Err(e) = validate(&start, disturbances, config)
-        .and_then(|()| plant.validate(params).map_err(Error::from))
-    {
-        run.outcome = Outcome::Invalid(e);
-        return run;
+        sensing: &Sensing::default(),
     }
-    let virtual_terrain = actual_ground.raised(params.leg_length());
-    let surfaces = Surfaces::new(&virtual_terrain);
-    let wind = WindForce::new(&disturbances.wind, disturbances.seed);
-    let mut measurement_rng = stream_rng(disturbances.seed, Stream::Measurement);
-    let mut actuation_rng = stream_rng(disturbances.seed, Stream::Actuation);
-    let mut sensing_rng = stream_rng(disturbances.seed, Stream::Sensing);
-    let height_noise = disturbances.measurement.z;
-    let integrator = Integrator {
-        mass: params.mass(),
-        gravity: params.gravity(),
-        wind: &wind,
-        time_step: config.time_step,
-        surfaces: &surfaces,
-    };
-    let mut path = PathRecorder::default();
+    .run(start, controller)
+}
 
-    let mut apex = start;
-    let mut apex_time = 0.0;
-    path.event(Vector2::new(apex.y, apex.z));
-    if !virtual_terrain.is_free(apex.y, apex.z) {
-        let measured = measure(&apex, disturbances, &mut measurement_rng);
-        run.apexes.push(ApexRecord::new(apex, measured, apex_time));
-        run.outcome = Outcome::Crashed {
-            point: Vector2::new(apex.y, apex.z),
-            cause: CrashCause::StartInside,
-        };
-        run.path = path.points;
-        return run;
-    }
+/// Everything a run happens in but its start and its controller: the hopper, the simulated
+/// plant, the real ground, the disturbances, the integrator and hop limits, and what the hopper
+/// senses. [`World::run`] simulates it; [`simulate`] is the ball's short form.
+#[derive(Debug, Clone, Copy)]
+pub struct World<'a> {
+    /// The hopper (mass, gravity, leg length).
+    pub params: &'a Params,
+    /// What is simulated: the ball, or a SLIP.
+    pub plant: &'a Plant,
+    /// The real terrain (not raised by the leg).
+    pub ground: &'a Terrain,
+    /// Wind, measurement noise and actuation error, and their seed.
+    pub disturbances: &'a Disturbances,
+    /// Time step, hop limit, goal.
+    pub config: &'a SimConfig,
+    /// What the controller observes of the terrain (`Sensing::default()`: nothing).
+    pub sensing: &'a Sensing,
+}
 
-    let mut hop = 0;
-    run.outcome = loop {
-        let measured = measure(&apex, disturbances, &mut measurement_rng);
-        let mut record = ApexRecord::new(apex, measured, apex_time);
-        if config.tolerance.accepts(&apex, &config.goal) {
-            run.apexes.push(record);
-            break Outcome::ReachedGoal;
-        }
-        if hop >= config.max_hops {
-            run.apexes.push(record);
-            break Outcome::OutOfHops;
-        }
-        if let Some(horizon) = sensing.horizon {
-            let span = if apex.yd >= 0.0 {
-                Interval::new(apex.y, apex.y + horizon)
-            } else {
-                Interval::new(apex.y - horizon, apex.y)
-            };
-            let seen = sensing::scan(actual_ground, span, height_noise, &mut sensing_rng);
-            controller.observe(&seen);
-        }
-        let Some(command) = controller.decide(&measured) else {
-            run.apexes.push(record);
-            break Outcome::NoPolicy;
+impl World<'_> {
+    /// Simulates the world's plant from the apex `start` (at `t = 0`) under `controller`.
+    ///
+    /// For [`Plant::Ball`] this is [`simulate`] with sensing. For [`Plant::Slip`] the apex loop
+    /// (goal test, measurement, controller, hop limit) is the same and the bounce is the SLIP's
+    /// (see the `slip` module): the leg swings to the commanded touchdown angle at the apex, the
+    /// foot's descent is integrated to its contact with the real terrain, the stance is
+    /// integrated around the foot against the real terrain, and the ascent (the leg held at its
+    /// liftoff geometry) to the apex. With sensing, after each touchdown on ground the controller
+    /// observes the contact height (a SLIP's after its bounce, at the foot), and at each apex,
+    /// before it decides, the forward scan (see [`Sensing`]). Invalid inputs end the run at once
+    /// as [`Outcome::Invalid`]; nothing panics.
+    pub fn run(&self, start: Apex, controller: &mut dyn Controller) -> Run {
+        let World {
+            params,
+            plant,
+            ground: actual_ground,
+            disturbances,
+            config,
+            sensing,
+        } = *self;
+        let mut run = Run {
+            apexes: Vec::new(),
+            outcome: Outcome::OutOfHops,
+            path: Vec::new(),
         };
-        record.command = Some(command);
-        if let Plant::Slip(slip) = plant {
-            let bounce = crate::slip::Bounce {
-                params,
-                slip,
-                ground: actual_ground,
-                wind: &wind,
-                time_step: config.time_step,
-                disturbances,
+        if let Err(e) = validate(&start, disturbances, config)
+            .and_then(|()| plant.validate(params).map_err(Error::from))
+        {
+            run.outcome = Outcome::Invalid(e);
+            return run;
+        }
+        let virtual_terrain = actual_ground.raised(params.leg_length());
+        let surfaces = Surfaces::new(&virtual_terrain);
+        let wind = WindForce::new(&disturbances.wind, disturbances.seed);
+        let mut measurement_rng = stream_rng(disturbances.seed, Stream::Measurement);
+        let mut actuation_rng = stream_rng(disturbances.seed, Stream::Actuation);
+        let mut sensing_rng = stream_rng(disturbances.seed, Stream::Sensing);
+        let height_noise = disturbances.measurement.z;
+        let integrator = Integrator {
+            mass: params.mass(),
+            gravity: params.gravity(),
+            wind: &wind,
+            time_step: config.time_step,
+            surfaces: &surfaces,
+        };
+        let mut path = PathRecorder::default();
+
+        let mut apex = start;
+        let mut apex_time = 0.0;
+        path.event(Vector2::new(apex.y, apex.z));
+        if !virtual_terrain.is_free(apex.y, apex.z) {
+            let measured = measure(&apex, disturbances, &mut measurement_rng);
+            run.apexes.push(ApexRecord::new(apex, measured, apex_time));
+            run.outcome = Outcome::Crashed {
+                point: Vector2::new(apex.y, apex.z),
+                cause: CrashCause::StartInside,
             };
-            match bounce.run(
-                &apex,
-                apex_time,
-                &command,
-                &mut record,
-                &mut actuation_rng,
-                &mut path,
-                hop,
-            ) {
-                Ok((next, time)) => {
-                    if let (true, Some(stance)) = (sensing.touchdown, &record.slip) {
-                        let felt = sensing::foot_contact(
-                            stance.foot.x,
-                            stance.foot.y,
-                            height_noise,
-                            &mut sensing_rng,
-                        );
-                        controller.observe(&felt);
+            run.path = path.points;
+            return run;
+        }
+
+        let mut hop = 0;
+        run.outcome = loop {
+            let measured = measure(&apex, disturbances, &mut measurement_rng);
+            let mut record = ApexRecord::new(apex, measured, apex_time);
+            if config.tolerance.accepts(&apex, &config.goal) {
+                run.apexes.push(record);
+                break Outcome::ReachedGoal;
+            }
+            if hop >= config.max_hops {
+                run.apexes.push(record);
+                break Outcome::OutOfHops;
+            }
+            if let Some(horizon) = sensing.horizon {
+                let span = if apex.yd >= 0.0 {
+                    Interval::new(apex.y, apex.y + horizon)
+                } else {
+                    Interval::new(apex.y - horizon, apex.y)
+                };
+                let seen = sensing::scan(actual_ground, span, height_noise, &mut sensing_rng);
+                controller.observe(&seen);
+            }
+            let Some(command) = controller.decide(&measured) else {
+                run.apexes.push(record);
+                break Outcome::NoPolicy;
+            };
+            record.command = Some(command);
+            if let Plant::Slip(slip) = plant {
+                let bounce = crate::slip::Bounce {
+                    params,
+                    slip,
+                    ground: actual_ground,
+                    wind: &wind,
+                    time_step: config.time_step,
+                    disturbances,
+                };
+                match bounce.run(
+                    &apex,
+                    apex_time,
+                    &command,
+                    &mut record,
+                    &mut actuation_rng,
+                    &mut path,
+                    hop,
+                ) {
+                    Ok((next, time)) => {
+                        if let (true, Some(stance)) = (sensing.touchdown, &record.slip) {
+                            let felt = sensing::foot_contact(
+                                stance.foot.x,
+                                stance.foot.y,
+                                height_noise,
+                                &mut sensing_rng,
+                            );
+                            controller.observe(&felt);
+                        }
+                        run.apexes.push(record);
+                        apex = next;
+                        apex_time = time;
+                        hop += 1;
+                        continue;
                     }
-                    run.apexes.push(record);
-                    apex = next;
-                    apex_time = time;
-                    hop += 1;
-                    continue;
-                }
-                Err(outcome) => {
-                    run.apexes.push(record);
-                    break outcome;
+                    Err(outcome) => {
+                        run.apexes.push(record);
+                        break outcome;
+                    }
                 }
             }
-        }
-        let applied = actuate(&command.control, disturbances, &mut actuation_rng);
-        record.applied = Some(applied);
-        if !applied.is_finite() {
-            run.apexes.push(record);
-            break Outcome::Invalid(Error::NonFiniteControl {
-                hop,
-                control: applied,
-            });
-        }
-
-        // Descent from the apex: vz = 0 there.
-        let apex_state = FlightState {
-            position: Vector2::new(apex.y, apex.z),
-            velocity: Vector2::new(apex.yd, 0.0),
-        };
-        let (touchdown_time, touchdown_state, contact) =
-            match integrator.fly(apex_state, apex_time, None, &mut path) {
-                Ok(FlightEnd::Contact {
-                    time,
-                    state,
-                    contact,
-                }) => (time, state, contact),
-                // A descent without an end time only ends at a contact.
-                Ok(FlightEnd::Reached { .. }) => {
-                    run.apexes.push(record);
-                    break Outcome::Invalid(Error::FlightTooLong {
-                        max_steps: crate::flight::MAX_FLIGHT_STEPS,
-                    });
-                }
-                Err(e) => {
-                    run.apexes.push(record);
-                    break Outcome::Invalid(e);
-                }
-            };
-        let ContactKind::Ground(_) = contact.kind else {
-            run.apexes.push(record);
-            break Outcome::Crashed {
-                point: contact.point,
-                cause: CrashCause::from_contact(contact.kind),
-            };
-        };
-
-        // Stance: instantaneous, at the virtual surface height z_v.
-        let touchdown = Touchdown {
-            y: contact.point.x,
-            z: contact.point.y,
-            velocity: touchdown_state.velocity,
-        };
-        if sensing.touchdown {
-            let felt = sensing::touchdown(
-                touchdown.y,
-                touchdown.z,
-                params.leg_length(),
-                height_noise,
-                &mut sensing_rng,
-            );
-            controller.observe(&felt);
-        }
-        record.touchdown = Some(contact.point);
-        record.touchdown_time = Some(touchdown_time);
-        record.touchdown_velocity = Some(touchdown.velocity);
-        let liftoff = stance(&touchdown, &applied);
-        if !(liftoff.y.is_finite() && liftoff.velocity.is_finite()) {
-            run.apexes.push(record);
-            break Outcome::Invalid(Error::NonFiniteLiftoff { hop });
-        }
-        if !virtual_terrain.stretch_is_free(touchdown.y, liftoff.y, touchdown.z) {
-            let point = surfaces
-                .stretch_block(touchdown.y, liftoff.y, touchdown.z)
-                .unwrap_or(contact.point);
-            path.event(point);
-            run.apexes.push(record);
-            break Outcome::Crashed {
-                point,
-                cause: CrashCause::StanceShift,
-            };
-        }
-        let liftoff_point = Vector2::new(liftoff.y, liftoff.z);
-        record.liftoff = Some(liftoff_point);
-        record.liftoff_velocity = Some(liftoff.velocity);
-        path.event(liftoff_point);
-        if liftoff.velocity.y.is_nan() || liftoff.velocity.y <= 0.0 {
-            run.apexes.push(record);
-            break Outcome::Crashed {
-                point: liftoff_point,
-                cause: CrashCause::NoLiftoff,
-            };
-        }
-
-        // Ascent to the apex: vz is linear in t, so the apex is at t_lo + vz' / g.
-        let liftoff_state = FlightState {
-            position: liftoff_point,
-            velocity: liftoff.velocity,
-        };
-        let ascent_duration = liftoff.velocity.y / params.gravity();
-        let flight = integrator.fly(
-            liftoff_state,
-            touchdown_time,
-            Some(ascent_duration),
-            &mut path,
-        );
-        run.apexes.push(record);
-        match flight {
-            Ok(FlightEnd::Reached { time, state }) => {
-                apex = Apex::new(state.position.x, state.position.y, state.velocity.x);
-                apex_time = time;
-                path.event(state.position);
+            let applied = actuate(&command.control, disturbances, &mut actuation_rng);
+            record.applied = Some(applied);
+            if !applied.is_finite() {
+                run.apexes.push(record);
+                break Outcome::Invalid(Error::NonFiniteControl {
+                    hop,
+                    control: applied,
+                });
             }
-            Ok(FlightEnd::Contact { contact, .. }) => {
+
+            // Descent from the apex: vz = 0 there.
+            let apex_state = FlightState {
+                position: Vector2::new(apex.y, apex.z),
+                velocity: Vector2::new(apex.yd, 0.0),
+            };
+            let (touchdown_time, touchdown_state, contact) =
+                match integrator.fly(apex_state, apex_time, None, &mut path) {
+                    Ok(FlightEnd::Contact {
+                        time,
+                        state,
+                        contact,
+                    }) => (time, state, contact),
+                    // A descent without an end time only ends at a contact.
+                    Ok(FlightEnd::Reached { .. }) => {
+                        run.apexes.push(record);
+                        break Outcome::Invalid(Error::FlightTooLong {
+                            max_steps: crate::flight::MAX_FLIGHT_STEPS,
+                        });
+                    }
+                    Err(e) => {
+                        run.apexes.push(record);
+                        break Outcome::Invalid(e);
+                    }
+                };
+            let ContactKind::Ground(_) = contact.kind else {
+                run.apexes.push(record);
                 break Outcome::Crashed {
                     point: contact.point,
                     cause: CrashCause::from_contact(contact.kind),
                 };
+            };
+
+            // Stance: instantaneous, at the virtual surface height z_v.
+            let touchdown = Touchdown {
+                y: contact.point.x,
+                z: contact.point.y,
+                velocity: touchdown_state.velocity,
+            };
+            if sensing.touchdown {
+                let felt = sensing::touchdown(
+                    touchdown.y,
+                    touchdown.z,
+                    params.leg_length(),
+                    height_noise,
+                    &mut sensing_rng,
+                );
+                controller.observe(&felt);
             }
-            Err(e) => break Outcome::Invalid(e),
-        }
-        hop += 1;
-    };
-    run.path = path.points;
-    run
+            record.touchdown = Some(contact.point);
+            record.touchdown_time = Some(touchdown_time);
+            record.touchdown_velocity = Some(touchdown.velocity);
+            let liftoff = stance(&touchdown, &applied);
+            if !(liftoff.y.is_finite() && liftoff.velocity.is_finite()) {
+                run.apexes.push(record);
+                break Outcome::Invalid(Error::NonFiniteLiftoff { hop });
+            }
+            if !virtual_terrain.stretch_is_free(touchdown.y, liftoff.y, touchdown.z) {
+                let point = surfaces
+                    .stretch_block(touchdown.y, liftoff.y, touchdown.z)
+                    .unwrap_or(contact.point);
+                path.event(point);
+                run.apexes.push(record);
+                break Outcome::Crashed {
+                    point,
+                    cause: CrashCause::StanceShift,
+                };
+            }
+            let liftoff_point = Vector2::new(liftoff.y, liftoff.z);
+            record.liftoff = Some(liftoff_point);
+            record.liftoff_velocity = Some(liftoff.velocity);
+            path.event(liftoff_point);
+            if liftoff.velocity.y.is_nan() || liftoff.velocity.y <= 0.0 {
+                run.apexes.push(record);
+                break Outcome::Crashed {
+                    point: liftoff_point,
+                    cause: CrashCause::NoLiftoff,
+                };
+            }
+
+            // Ascent to the apex: vz is linear in t, so the apex is at t_lo + vz' / g.
+            let liftoff_state = FlightState {
+                position: liftoff_point,
+                velocity: liftoff.velocity,
+            };
+            let ascent_duration = liftoff.velocity.y / params.gravity();
+            let flight = integrator.fly(
+                liftoff_state,
+                touchdown_time,
+                Some(ascent_duration),
+                &mut path,
+            );
+            run.apexes.push(record);
+            match flight {
+                Ok(FlightEnd::Reached { time, state }) => {
+                    apex = Apex::new(state.position.x, state.position.y, state.velocity.x);
+                    apex_time = time;
+                    path.event(state.position);
+                }
+                Ok(FlightEnd::Contact { contact, .. }) => {
+                    break Outcome::Crashed {
+                        point: contact.point,
+                        cause: CrashCause::from_contact(contact.kind),
+                    };
+                }
+                Err(e) => break Outcome::Invalid(e),
+            }
+            hop += 1;
+        };
+        run.path = path.points;
+        run
+    }
 }
 
 #[cfg(test)]

@@ -304,16 +304,15 @@ fn run_checked(p: &Prepared) -> (hop_sim::Run, usize) {
         generation: s.generation.clone(),
         repairs: 0,
     };
-    let run = hop_sim::simulate_sensing(
-        &s.params,
-        &s.plant,
-        &s.actual,
-        s.start,
-        &mut checked,
-        &s.disturbances,
-        &s.sim,
-        &s.sensing.sensor,
-    );
+    let run = hop_sim::World {
+        params: &s.params,
+        plant: &s.plant,
+        ground: &s.actual,
+        disturbances: &s.disturbances,
+        config: &s.sim,
+        sensing: &s.sensing.sensor,
+    }
+    .run(s.start, &mut checked);
     (run, checked.repairs)
 }
 

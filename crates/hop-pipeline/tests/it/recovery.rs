@@ -3,7 +3,7 @@
 
 use hop_dynamics::Apex;
 use hop_executive::{Executive, SlipGait};
-use hop_sim::{Command, Controller, Disturbances, FnController, Plant, simulate_plant};
+use hop_sim::{Command, Controller, Disturbances, FnController, Plant, Sensing, World};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -61,15 +61,15 @@ fn recovery_hops_land_in_a_domain_over_the_whole_ground_band() {
             let terrain = s.sensed.shifted(0.0, dz);
             let mut once = Some(command);
             let mut replay = FnController(move |_: &Apex| -> Option<Command> { once.take() });
-            let run = simulate_plant(
-                &s.params,
-                &s.plant,
-                &terrain,
-                x,
-                &mut replay as &mut dyn Controller,
-                &Disturbances::default(),
-                &s.sim,
-            );
+            let run = World {
+                params: &s.params,
+                plant: &s.plant,
+                ground: &terrain,
+                disturbances: &Disturbances::default(),
+                config: &s.sim,
+                sensing: &Sensing::default(),
+            }
+            .run(x, &mut replay as &mut dyn Controller);
             let next = run.apexes.get(1).unwrap_or_else(|| {
                 panic!(
                     "the recovery hop from {x:?} (ground {dz:+}) ends: {}",

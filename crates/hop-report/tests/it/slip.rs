@@ -2,7 +2,7 @@
 
 use hop_dynamics::{Apex, Params};
 use hop_report::{TraceInput, slip_hop_rows, slip_legs, trace};
-use hop_sim::{Command, Disturbances, FnController, Plant, SimConfig, simulate_plant};
+use hop_sim::{Command, Disturbances, FnController, Plant, Sensing, SimConfig, World};
 use hop_slip::{SlipControl, SlipParams};
 use hop_terrain::{PieceSpec, Terrain};
 
@@ -13,19 +13,19 @@ fn slip_run() -> hop_sim::Run {
         n += 1;
         (n <= 2).then(|| Command::slip(SlipControl::new(0.1, 4000.0, 4500.0)))
     });
-    simulate_plant(
-        &Params::default(),
-        &Plant::Slip(SlipParams::default()),
-        &terrain,
-        Apex::new(0.0, 1.0, 1.0),
-        &mut c,
-        &Disturbances::default(),
-        &SimConfig {
+    World {
+        params: &Params::default(),
+        plant: &Plant::Slip(SlipParams::default()),
+        ground: &terrain,
+        disturbances: &Disturbances::default(),
+        config: &SimConfig {
             goal: Apex::new(1e6, 1e6, 0.0),
             max_hops: 5,
             ..SimConfig::default()
         },
-    )
+        sensing: &Sensing::default(),
+    }
+    .run(Apex::new(0.0, 1.0, 1.0), &mut c)
 }
 
 #[test]

@@ -4,8 +4,7 @@
 use crate::common::*;
 use hop_dynamics::{Apex, Control};
 use hop_sim::{
-    Command, Controller, Disturbances, MeasurementNoise, Observation, Sensing, simulate,
-    simulate_sensing,
+    Command, Controller, Disturbances, MeasurementNoise, Observation, Sensing, World, simulate,
 };
 use hop_terrain::Surface;
 
@@ -52,16 +51,15 @@ fn touchdowns_and_scans_report_the_actual_terrain() {
         horizon: Some(2.0),
     };
     let mut c = recorder();
-    let run = simulate_sensing(
-        &params(),
-        &hop_sim::Plant::Ball,
-        &actual,
-        Apex::new(0.2, 1.0, 0.5),
-        &mut c,
-        &Disturbances::default(),
-        &config(6, 1e-3),
-        &sensing,
-    );
+    let run = World {
+        params: &params(),
+        plant: &hop_sim::Plant::Ball,
+        ground: &actual,
+        disturbances: &Disturbances::default(),
+        config: &config(6, 1e-3),
+        sensing: &sensing,
+    }
+    .run(Apex::new(0.2, 1.0, 0.5), &mut c);
     let touchdowns: Vec<_> = run.apexes.iter().filter_map(|a| a.touchdown).collect();
     assert!(touchdowns.len() >= 3, "{:?}", run.outcome);
     let felt: Vec<_> = c
@@ -126,19 +124,18 @@ fn sensing_changes_nothing_of_the_run() {
         &config(6, 1e-3),
     );
     let mut c = recorder();
-    let sensed = simulate_sensing(
-        &params(),
-        &hop_sim::Plant::Ball,
-        &actual,
-        start,
-        &mut c,
-        &disturbances,
-        &config(6, 1e-3),
-        &Sensing {
+    let sensed = World {
+        params: &params(),
+        plant: &hop_sim::Plant::Ball,
+        ground: &actual,
+        disturbances: &disturbances,
+        config: &config(6, 1e-3),
+        sensing: &Sensing {
             touchdown: true,
             horizon: Some(1.5),
         },
-    );
+    }
+    .run(start, &mut c);
     assert_eq!(plain, sensed);
     // The sensed heights are noisy (s_z = 0.01) yet near the truth.
     let errors: Vec<f64> = c
@@ -185,16 +182,15 @@ fn a_slip_feels_the_ground_under_its_foot() {
         hops: 0,
         seen: Vec::new(),
     };
-    let run = simulate_sensing(
-        &params(),
-        &hop_sim::Plant::Slip(slip),
-        &actual,
-        Apex::new(0.2, 1.0, 0.5),
-        &mut c,
-        &Disturbances::default(),
-        &config(6, 1e-3),
-        &sensing,
-    );
+    let run = World {
+        params: &params(),
+        plant: &hop_sim::Plant::Slip(slip),
+        ground: &actual,
+        disturbances: &Disturbances::default(),
+        config: &config(6, 1e-3),
+        sensing: &sensing,
+    }
+    .run(Apex::new(0.2, 1.0, 0.5), &mut c);
     let feet: Vec<_> = run
         .apexes
         .iter()

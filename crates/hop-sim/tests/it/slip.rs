@@ -2,7 +2,7 @@
 //! apex map on flat ground, and stance failures on the real terrain end runs with named causes.
 
 use hop_dynamics::Apex;
-use hop_sim::{Command, CrashCause, Disturbances, FnController, Outcome, Plant, simulate_plant};
+use hop_sim::{Command, CrashCause, Disturbances, FnController, Outcome, Plant, Sensing, World};
 use hop_slip::{SlipControl, SlipParams, hop};
 
 use crate::common::{config, ground, hole, params, terrain};
@@ -21,15 +21,15 @@ fn run_slip(
         i += 1;
         Some(Command::slip(u))
     });
-    simulate_plant(
-        &p,
-        &Plant::Slip(SlipParams::default()),
-        &t,
-        start,
-        &mut controller,
-        &Disturbances::default(),
-        &config(n, 1e-3),
-    )
+    World {
+        params: &p,
+        plant: &Plant::Slip(SlipParams::default()),
+        ground: &t,
+        disturbances: &Disturbances::default(),
+        config: &config(n, 1e-3),
+        sensing: &Sensing::default(),
+    }
+    .run(start, &mut controller)
 }
 
 #[test]
@@ -119,15 +119,15 @@ fn stance_failures_are_named_crashes() {
         ..SlipParams::default()
     };
     let mut c = FnController(|_: &Apex| Some(Command::slip(SlipControl::new(0.0, 300.0, 300.0))));
-    let run = simulate_plant(
-        &params(),
-        &Plant::Slip(soft),
-        &terrain(&[ground(-5.0, 10.0, 0.0)]),
-        Apex::new(0.0, 3.0, 0.0),
-        &mut c,
-        &Disturbances::default(),
-        &config(1, 1e-3),
-    );
+    let run = World {
+        params: &params(),
+        plant: &Plant::Slip(soft),
+        ground: &terrain(&[ground(-5.0, 10.0, 0.0)]),
+        disturbances: &Disturbances::default(),
+        config: &config(1, 1e-3),
+        sensing: &Sensing::default(),
+    }
+    .run(Apex::new(0.0, 3.0, 0.0), &mut c);
     assert!(
         matches!(
             run.outcome,
@@ -141,15 +141,15 @@ fn stance_failures_are_named_crashes() {
     );
     // A ball command without a SLIP control is invalid input, not a crash.
     let mut c = FnController(|_: &Apex| Some(Command::new(hop_dynamics::Control::SYMMETRIC)));
-    let run = simulate_plant(
-        &params(),
-        &Plant::Slip(SlipParams::default()),
-        &terrain(&[ground(-5.0, 10.0, 0.0)]),
-        start,
-        &mut c,
-        &Disturbances::default(),
-        &config(1, 1e-3),
-    );
+    let run = World {
+        params: &params(),
+        plant: &Plant::Slip(SlipParams::default()),
+        ground: &terrain(&[ground(-5.0, 10.0, 0.0)]),
+        disturbances: &Disturbances::default(),
+        config: &config(1, 1e-3),
+        sensing: &Sensing::default(),
+    }
+    .run(start, &mut c);
     assert!(matches!(
         run.outcome,
         Outcome::Invalid(hop_sim::Error::MissingSlipControl { hop: 0 })
