@@ -40,7 +40,7 @@ use hop_planner::Plan;
 use hop_regions::{Generated, GenerationParams, Model};
 use hop_scenario::ControllerKind;
 use hop_scenario::Scenario;
-use hop_sim::{Disturbances, Plant, Run, Sensing, World, simulate};
+use hop_sim::{Disturbances, Plant, Run, Sensing, World};
 use hop_slip::DerivedLimits;
 use hop_slip::SlipControl;
 use hop_terrain::{PieceSpec, Surface, Terrain};
@@ -147,6 +147,12 @@ pub struct MappingRun {
     /// The policies and graph at the end of the run (over the final map).
     pub network: Network,
 }
+
+/// The reactive and open-loop runs sense nothing (only the mapping executive uses what is sensed).
+const NOTHING_SENSED: Sensing = Sensing {
+    touchdown: false,
+    horizon: None,
+};
 
 /// Generates the policies, builds the graph and plans. `progress` is called once per policy
 /// during the graph construction. With `disturbances.sensed_height_error > 0` the planner's map
@@ -319,33 +325,41 @@ impl Prepared {
         MappingExecutive::new(network, self.plan.clone(), setup).ok()
     }
 
+    /// The scenario's hopper and plant on `ground` under `disturbances`, sensing `sensing`.
+    fn world<'a>(
+        &'a self,
+        ground: &'a Terrain,
+        disturbances: &'a Disturbances,
+        sensing: &'a Sensing,
+    ) -> World<'a> {
+        let s = &self.scenario;
+        World {
+            params: &s.params,
+            plant: &s.plant,
+            ground,
+            disturbances,
+            config: &s.sim,
+            sensing,
+        }
+    }
+
     /// The mapping executive on the actual terrain, sensing as the scenario says; `None` when its
     /// map options are invalid (validation rules them out).
     pub fn mapping_run(&self, disturbances: &Disturbances) -> Option<MappingRun> {
         let s = &self.scenario;
         let executive = self.mapping_executive()?;
-        let simulate = |controller: &mut dyn hop_sim::Controller| {
-            World {
-                params: &s.params,
-                plant: &s.plant,
-                ground: &s.actual,
-                disturbances,
-                config: &s.sim,
-                sensing: &s.sensing.sensor,
-            }
-            .run(s.start, controller)
-        };
+        let world = self.world(&s.actual, disturbances, &s.sensing.sensor);
         // For a SLIP the gait controller realises the executive's goal points, judging hops
         // over the executive's current map (`HandOver::gait_terrain`).
         let (run, executive) = match s.plant {
             Plant::Ball => {
                 let mut executive = executive;
-                (simulate(&mut executive), executive)
+                (world.run(s.start, &mut executive), executive)
             }
             Plant::Slip(slip) => {
                 let mut gait =
                     SlipGait::new(executive, s.params, slip).with_recovery(s.slip_recovery);
-                (simulate(&mut gait), gait.into_inner())
+                (world.run(s.start, &mut gait), gait.into_inner())
             }
         };
         Some(MappingRun {
@@ -371,32 +385,18 @@ impl Prepared {
     ) -> (Run, Vec<Option<Decision>>) {
         let s = &self.scenario;
         let executive = Executive::new(&self.model, &self.generated.policies, &self.plan);
+        let world = self.world(terrain, disturbances, &NOTHING_SENSED);
         match s.plant {
             Plant::Ball => {
                 let mut executive = executive;
-                let run = simulate(
-                    &s.params,
-                    terrain,
-                    s.start,
-                    &mut executive,
-                    disturbances,
-                    &s.sim,
-                );
+                let run = world.run(s.start, &mut executive);
                 (run, executive.decisions().to_vec())
             }
             Plant::Slip(slip) => {
                 let mut gait = SlipGait::new(executive, s.params, slip)
                     .with_terrain(s.sensed.clone())
                     .with_recovery(s.slip_recovery);
-                let run = World {
-                    params: &s.params,
-                    plant: &s.plant,
-                    ground: terrain,
-                    disturbances,
-                    config: &s.sim,
-                    sensing: &Sensing::default(),
-                }
-                .run(s.start, &mut gait);
+                let run = world.run(s.start, &mut gait);
                 (run, gait.inner().decisions().to_vec())
             }
         }
@@ -405,38 +405,18 @@ impl Prepared {
     /// The open-loop replay of `plan` on the actual terrain.
     fn open_loop_run(&self, plan: &OpenPlan, disturbances: &Disturbances) -> Run {
         let s = &self.scenario;
-        match &s.plant {
-            Plant::Slip(slip) => {
-                let controls = match plan {
-                    OpenPlan::Slip(c) => c.clone(),
-                    OpenPlan::Ball(_) => Vec::new(),
-                };
-                let mut open = SlipOpenLoop::new(controls, slip);
-                World {
-                    params: &s.params,
-                    plant: &s.plant,
-                    ground: &s.actual,
-                    disturbances,
-                    config: &s.sim,
-                    sensing: &Sensing::default(),
-                }
-                .run(s.start, &mut open)
+        let world = self.world(&s.actual, disturbances, &NOTHING_SENSED);
+        match (&s.plant, plan) {
+            (Plant::Slip(slip), OpenPlan::Slip(controls)) => {
+                world.run(s.start, &mut SlipOpenLoop::new(controls.clone(), slip))
             }
-            Plant::Ball => {
-                let controls = match plan {
-                    OpenPlan::Ball(c) => c.clone(),
-                    OpenPlan::Slip(_) => Vec::new(),
-                };
-                let mut open = OpenLoop::new(controls);
-                simulate(
-                    &s.params,
-                    &s.actual,
-                    s.start,
-                    &mut open,
-                    disturbances,
-                    &s.sim,
-                )
+            (Plant::Slip(slip), OpenPlan::Ball(_)) => {
+                world.run(s.start, &mut SlipOpenLoop::new(Vec::new(), slip))
             }
+            (Plant::Ball, OpenPlan::Ball(controls)) => {
+                world.run(s.start, &mut OpenLoop::new(controls.clone()))
+            }
+            (Plant::Ball, OpenPlan::Slip(_)) => world.run(s.start, &mut OpenLoop::new(Vec::new())),
         }
     }
 
