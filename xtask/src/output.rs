@@ -34,6 +34,11 @@ pub fn write_run_outputs(
 ) -> anyhow::Result<()> {
     let s = &p.scenario;
     let policies = &p.generated.policies;
+    let reactive_recoveries = hop_report::recovery_apexes(&runs.reactive);
+    let mapping_recoveries = runs
+        .mapping
+        .as_ref()
+        .map_or_else(Vec::new, |m| hop_report::recovery_apexes(&m.run));
     let fig = RunFigure {
         title: xml_text(&format!("{}: {}", s.name, s.description)),
         model: &p.model,
@@ -46,16 +51,19 @@ pub fn write_run_outputs(
                 label: "ideal",
                 path: &runs.ideal.path,
                 crash: crash_point(&runs.ideal, s),
+                recoveries: &[],
             },
             Trajectory {
                 label: "open_loop",
                 path: &runs.open_loop.path,
                 crash: crash_point(&runs.open_loop, s),
+                recoveries: &[],
             },
             Trajectory {
                 label: "reactive",
                 path: &runs.reactive.path,
                 crash: crash_point(&runs.reactive, s),
+                recoveries: &reactive_recoveries,
             },
         ],
         cross_sections: cross_sections_for_run(&runs.reactive, policies),
@@ -68,6 +76,7 @@ pub fn write_run_outputs(
             label: "mapping",
             path: &m.run.path,
             crash: crash_point(&m.run, s),
+            recoveries: &mapping_recoveries,
         });
     }
     let legs = hop_report::slip_legs(&runs.reactive);

@@ -88,19 +88,25 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     slip_summary(&prepared.generated.policies, &runs);
     let s = &prepared.scenario;
     let shown = &runs[..runs.len().min(20)];
+    let recoveries: Vec<_> = shown
+        .iter()
+        .map(|r| hop_report::recovery_apexes(&r.reactive))
+        .collect();
     let mut trajectories = Vec::new();
     for r in shown {
         trajectories.push(Trajectory {
             label: "open_loop",
             path: &r.open_loop.path,
             crash: crash_point(&r.open_loop, &prepared.scenario),
+            recoveries: &[],
         });
     }
-    for r in shown {
+    for (r, recoveries) in shown.iter().zip(&recoveries) {
         trajectories.push(Trajectory {
             label: "reactive",
             path: &r.reactive.path,
             crash: crash_point(&r.reactive, &prepared.scenario),
+            recoveries,
         });
     }
     let title = format!(
@@ -377,6 +383,7 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
                 label,
                 path,
                 crash: *crash,
+                recoveries: &[],
             })
             .collect();
         // Every seed has its own sensed map: none is drawn.

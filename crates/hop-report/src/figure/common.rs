@@ -335,6 +335,8 @@ pub(crate) enum Glyph {
     Triangle(RGBColor),
     /// A cross marker.
     Cross(RGBColor),
+    /// A ring (an unfilled circle).
+    Ring(RGBColor),
 }
 
 /// Draws the legend entries top-down in `area` (pixel coordinates), in a framed box.
@@ -383,6 +385,7 @@ pub(crate) fn draw_legend(
             Glyph::Circle(c) => area.draw(&Circle::new((gx + 12, cy), 5, c.filled())),
             Glyph::Triangle(c) => area.draw(&TriangleMarker::new((gx + 12, cy), 7, c.filled())),
             Glyph::Cross(c) => area.draw(&Cross::new((gx + 12, cy), 6, c.stroke_width(3))),
+            Glyph::Ring(c) => area.draw(&Circle::new((gx + 12, cy), 6, c.stroke_width(2))),
         }
         .map_err(Error::draw)?;
         area.draw(&Text::new(

@@ -12,7 +12,7 @@ pub use coverage::{
 };
 pub use residual::residual_figure;
 pub use run::{
-    CrossSection, RunFigure, Trajectory, cross_sections_for_run, run_figure, run_figure_with_legs,
-    slip_legs,
+    CrossSection, RunFigure, Trajectory, cross_sections_for_run, recovery_apexes, run_figure,
+    run_figure_with_legs, slip_legs,
 };
 pub use sweep::{SweepFigure, SweepSeries, sweep_figure};

@@ -31,6 +31,8 @@ pub struct Trajectory<'a> {
     /// Where it crashed on the real terrain (`hop_sim::Outcome::crash_contact`), marked with an
     /// X; a leg is drawn to it from the path's last point when they differ.
     pub crash: Option<Vector2>,
+    /// Apexes `(y, z)` from which the SLIP gait made a recovery hop, ringed (empty for none).
+    pub recoveries: &'a [Vector2],
 }
 
 /// The regions drawn at one apex: the active policy's domain and the previous policy's feasible
@@ -165,6 +167,16 @@ pub fn slip_legs(run: &Run) -> Vec<[Vector2; 2]> {
             let liftoff = r.liftoff.map(|b| [s.foot, b]);
             touchdown.into_iter().chain(liftoff)
         })
+        .collect()
+}
+
+/// The apexes `(y, z)` of `run` from which the SLIP gait made a recovery hop
+/// (`hop_sim::SlipCommand::recovery`), for [`Trajectory::recoveries`].
+pub fn recovery_apexes(run: &Run) -> Vec<Vector2> {
+    run.apexes
+        .iter()
+        .filter(|r| r.command.and_then(|c| c.slip).is_some_and(|s| s.recovery))
+        .map(|r| Vector2::new(r.state.y, r.state.z))
         .collect()
 }
 
@@ -381,6 +393,22 @@ pub fn run_figure_with_legs(fig: &RunFigure<'_>, legs: &[[Vector2; 2]]) -> Resul
                 "SLIP leg at touchdown, liftoff".into(),
                 Glyph::Line(leg_colour, 1),
             ));
+        }
+        let rings: Vec<(Real, Real)> = fig
+            .trajectories
+            .iter()
+            .flat_map(|t| t.recoveries.iter().copied().filter_map(finite))
+            .filter(|&(y, z)| view.contains(y, z))
+            .collect();
+        if !rings.is_empty() {
+            chart
+                .draw_series(
+                    rings
+                        .iter()
+                        .map(|&p| Circle::new(p, 8, BLACK.stroke_width(2))),
+                )
+                .map_err(Error::draw)?;
+            entries.push(("recovery hop from this apex".into(), Glyph::Ring(BLACK)));
         }
         let crashes: Vec<(Real, Real)> = fig
             .trajectories

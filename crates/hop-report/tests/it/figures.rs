@@ -35,16 +35,19 @@ fn run_figure_is_well_formed_and_labelled() {
                 label: "ideal",
                 path: &open.path,
                 crash: None,
+                recoveries: &[],
             },
             Trajectory {
                 label: "open_loop",
                 path: &crash.path,
                 crash: crash_point,
+                recoveries: &[],
             },
             Trajectory {
                 label: "reactive",
                 path: &reactive.path,
                 crash: None,
+                recoveries: &[],
             },
         ],
         cross_sections: sections,
@@ -105,6 +108,7 @@ fn run_figure_draws_the_sensed_ground_when_it_differs_and_stays_small() {
             label: "reactive",
             path: &reactive.path,
             crash: None,
+            recoveries: &[],
         }],
         cross_sections: sections,
         start: START,
@@ -153,6 +157,7 @@ fn run_figure_draws_the_mapping_runs_final_map_where_it_is_still_wrong() {
                 label: "mapping",
                 path: &reactive.path,
                 crash: None,
+                recoveries: &[],
             }],
             cross_sections: Vec::new(),
             start: START,
@@ -164,6 +169,71 @@ fn run_figure_draws_the_mapping_runs_final_map_where_it_is_still_wrong() {
     check_svg(&svg);
     assert!(svg.contains("map at the end"));
     assert!(!draw(&same).contains("map at the end"));
+}
+
+#[test]
+fn run_figure_rings_the_apexes_of_recovery_hops() {
+    let f = fixture();
+    let reactive = labelled_run();
+    let draw = |recoveries: &[Vector2]| {
+        run_figure(&RunFigure {
+            title: "recovery".to_string(),
+            model: &f.model,
+            actual: &f.terrain,
+            sensed: &f.terrain,
+            learned: None,
+            leg_length: 0.4,
+            trajectories: vec![Trajectory {
+                label: "reactive",
+                path: &reactive.path,
+                crash: None,
+                recoveries,
+            }],
+            cross_sections: Vec::new(),
+            start: START,
+            goal: GOAL,
+        })
+        .unwrap()
+    };
+    let apexes = [Vector2::new(1.0, 1.0), Vector2::new(2.0, 1.1)];
+    let svg = draw(&apexes);
+    check_svg(&svg);
+    assert!(svg.contains("recovery hop from this apex"));
+    let plain = draw(&[]);
+    assert!(!plain.contains("recovery hop"));
+    // One ring per apex, plus the legend's.
+    let circles = |s: &str| s.matches("<circle").count();
+    assert_eq!(circles(&svg), circles(&plain) + apexes.len() + 1);
+    // From a run: the apexes whose SLIP command is a recovery, none for the ball.
+    assert!(hop_report::recovery_apexes(&reactive).is_empty());
+    let record = |y: f64, recovery: bool| {
+        let mut command = hop_sim::Command::slip(hop_slip::SlipControl::new(0.0, 4000.0, 4000.0));
+        if let Some(slip) = command.slip.as_mut() {
+            slip.recovery = recovery;
+        }
+        hop_sim::ApexRecord {
+            state: Apex::new(y, 1.0, 0.5),
+            measured: Apex::new(y, 1.0, 0.5),
+            command: Some(command),
+            applied: None,
+            touchdown: None,
+            liftoff: None,
+            time: 0.0,
+            touchdown_time: None,
+            touchdown_velocity: None,
+            liftoff_velocity: None,
+            slip: None,
+        }
+    };
+    let run = hop_sim::Run {
+        apexes: vec![record(0.5, false), record(1.5, true), record(2.5, false)],
+        outcome: hop_sim::Outcome::OutOfHops,
+        path: Vec::new(),
+    };
+    assert_eq!(
+        hop_report::recovery_apexes(&run),
+        vec![Vector2::new(1.5, 1.0)]
+    );
 }
 
 #[test]
@@ -188,6 +258,7 @@ fn run_figure_survives_odd_input() {
             label: "anything",
             path: &weird,
             crash: Some(Vector2::new(f64::NAN, 0.0)),
+            recoveries: &[],
         }],
         cross_sections: vec![CrossSection {
             speed: f64::NAN,
