@@ -212,6 +212,7 @@ pub struct SlipGait<C> {
     options: DeadbeatOptions,
     terrain: Option<Terrain>,
     ground_band: Real,
+    actuation_band: ActuationBand,
     recovery: bool,
     recoveries: usize,
     solves: Vec<DeadbeatSolution>,
@@ -234,6 +235,7 @@ impl<C> SlipGait<C> {
             options: DeadbeatOptions::default(),
             terrain: None,
             ground_band: Self::GROUND_BAND,
+            actuation_band: ActuationBand::default(),
             recovery: true,
             recoveries: 0,
             solves: Vec::new(),
@@ -258,6 +260,21 @@ impl<C> SlipGait<C> {
             band
         } else {
             0.0
+        };
+        self
+    }
+
+    /// A hand-over must also hold with the control off by the actuator's error (default none):
+    /// the touchdown angle moved by `-angle` and `+angle` radians, and the stiffnesses moved
+    /// apart by the relative `stiffness` both ways (`K_c (1 + e), K_d (1 - e)` for `e = -s, +s`,
+    /// the energy's worst cases), each with the ground as mapped. The depth is the smallest over
+    /// these and the ground band, and a hop that fails under any of them puts the chosen control
+    /// at risk. Non-finite or negative values are taken as 0.
+    pub fn with_actuation_band(mut self, angle: Real, stiffness: Real) -> Self {
+        let clean = |v: Real| if v.is_finite() && v > 0.0 { v } else { 0.0 };
+        self.actuation_band = ActuationBand {
+            angle: clean(angle),
+            stiffness: clean(stiffness),
         };
         self
     }
@@ -327,6 +344,46 @@ impl<C: HandOver> SlipGait<C> {
         }
     }
 
+    /// The perturbations a hand-over must survive besides the world as mapped: the ground band
+    /// both ways, then the actuation band's angle and stiffness both ways (each only when its
+    /// band is positive).
+    fn perturbations(&self) -> impl Iterator<Item = Perturbation> + use<C> {
+        let both = |band: Real, f: fn(Real) -> Perturbation| {
+            (band > 0.0)
+                .then(|| [f(-band), f(band)])
+                .into_iter()
+                .flatten()
+        };
+        let ActuationBand { angle, stiffness } = self.actuation_band;
+        both(self.ground_band, Perturbation::Ground)
+            .chain(both(angle, Perturbation::Angle))
+            .chain(both(stiffness, Perturbation::Stiffness))
+    }
+
+    /// [`Self::gait_map_moved`] of the control `u` under `perturbation`.
+    fn gait_map_perturbed(
+        &self,
+        measured: &Apex,
+        u: &SlipControl,
+        ground: Real,
+        perturbation: Perturbation,
+    ) -> Option<Apex> {
+        let mut v = *u;
+        let dz = match perturbation {
+            Perturbation::Ground(dz) => dz,
+            Perturbation::Angle(dphi) => {
+                v.touchdown_angle += dphi;
+                0.0
+            }
+            Perturbation::Stiffness(e) => {
+                v.compression *= 1.0 + e;
+                v.decompression *= 1.0 - e;
+                0.0
+            }
+        };
+        self.gait_map_moved(measured, &v, ground, dz)
+    }
+
     /// The hand-over depth of the control `u` whose next apex is `apex` (over the ground as
     /// mapped): with a ground band `b > 0`, the smallest depth over the ground as mapped and
     /// moved by `-b` and `+b` (`None` when any of the three hands over to no later domain).
@@ -339,15 +396,10 @@ impl<C: HandOver> SlipGait<C> {
         apex: &Apex,
     ) -> Option<Real> {
         let depth = self.inner.hand_over_depth(from, apex)?;
-        if self.ground_band <= 0.0 {
-            return Some(depth);
-        }
-        [-self.ground_band, self.ground_band]
-            .iter()
-            .try_fold(depth, |acc, &dz| {
-                let moved = self.gait_map_moved(measured, u, ground, dz)?;
-                Some(acc.min(self.inner.hand_over_depth(from, &moved)?))
-            })
+        self.perturbations().try_fold(depth, |acc, p| {
+            let moved = self.gait_map_perturbed(measured, u, ground, p)?;
+            Some(acc.min(self.inner.hand_over_depth(from, &moved)?))
+        })
     }
 
     fn candidate(
@@ -432,8 +484,8 @@ impl<C: HandOver> SlipGait<C> {
             || solution
                 .apex
                 .is_none_or(|a| self.inner.selected_at(&a).is_none())
-            || [-self.ground_band, self.ground_band].iter().any(|&dz| {
-                self.gait_map_moved(measured, &solution.control, ground, dz)
+            || self.perturbations().any(|p| {
+                self.gait_map_perturbed(measured, &solution.control, ground, p)
                     .is_none()
             })
     }
@@ -463,13 +515,11 @@ impl<C: HandOver> SlipGait<C> {
         let u = SlipControl::new(x.x, x.y.exp(), x.z.exp());
         let apex = self.gait_map(measured, &u, 0.0)?;
         let (mut priority, mut depth) = self.inner.selected_at(&apex)?;
-        if self.ground_band > 0.0 {
-            for dz in [-self.ground_band, self.ground_band] {
-                let moved = self.gait_map_moved(measured, &u, 0.0, dz)?;
-                let (p, d) = self.inner.selected_at(&moved)?;
-                priority = priority.max(p);
-                depth = depth.min(d);
-            }
+        for perturbation in self.perturbations() {
+            let moved = self.gait_map_perturbed(measured, &u, 0.0, perturbation)?;
+            let (p, d) = self.inner.selected_at(&moved)?;
+            priority = priority.max(p);
+            depth = depth.min(d);
         }
         Some(Recovery {
             x,
@@ -543,6 +593,26 @@ impl<C: HandOver> SlipGait<C> {
         }
         Some(best)
     }
+}
+
+/// The actuator's error a hand-over must survive ([`SlipGait::with_actuation_band`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct ActuationBand {
+    /// Touchdown angle, rad.
+    angle: Real,
+    /// Relative stiffness.
+    stiffness: Real,
+}
+
+/// One way the world or the actuator may differ from the gait's map and command.
+#[derive(Debug, Clone, Copy)]
+enum Perturbation {
+    /// The ground moved by this much, m.
+    Ground(Real),
+    /// The touchdown angle moved by this much, rad.
+    Angle(Real),
+    /// `K_c (1 + e)` and `K_d (1 - e)`.
+    Stiffness(Real),
 }
 
 /// A recovery candidate: a control, its next apex over the ground as mapped, and the worst

@@ -32,6 +32,7 @@ use std::time::{Duration, Instant};
 
 use hop_dynamics::Control;
 use hop_dynamics::Interval;
+use hop_dynamics::Real;
 use hop_executive::{Decision, Executive, OpenLoop, SlipGait, SlipOpenLoop};
 pub use hop_graph::GraphOptions;
 use hop_graph::PreparesGraph;
@@ -43,6 +44,7 @@ use hop_scenario::Scenario;
 use hop_sim::{Disturbances, Plant, Run, Sensing, World};
 use hop_slip::DerivedLimits;
 use hop_slip::SlipControl;
+use hop_slip::SlipParams;
 use hop_terrain::{PieceSpec, Surface, Terrain};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -147,6 +149,10 @@ pub struct MappingRun {
     /// The policies and graph at the end of the run (over the final map).
     pub network: Network,
 }
+
+/// How many standard deviations of the actuation error a SLIP hand-over must survive
+/// (`SlipGait::with_actuation_band`; measurements in `docs/slip.md`, "Actuation band").
+pub const ACTUATION_BAND_SIGMAS: Real = 2.0;
 
 /// The reactive and open-loop runs sense nothing (only the mapping executive uses what is sensed).
 const NOTHING_SENSED: Sensing = Sensing {
@@ -325,6 +331,21 @@ impl Prepared {
         MappingExecutive::new(network, self.plan.clone(), setup).ok()
     }
 
+    /// The SLIP gait around `inner` as the scenario sets it up: recovery hops as the plant says,
+    /// and a hand-over must hold with the touchdown angle and the stiffnesses off by
+    /// [`ACTUATION_BAND_SIGMAS`] standard deviations of the scenario's actuation error (`theta`,
+    /// `k`) either way: the actuator's precision, none without actuation error.
+    fn gait<C>(&self, inner: C, slip: SlipParams) -> SlipGait<C> {
+        let s = &self.scenario;
+        let error = s.disturbances.actuation;
+        SlipGait::new(inner, s.params, slip)
+            .with_recovery(s.slip_recovery)
+            .with_actuation_band(
+                ACTUATION_BAND_SIGMAS * error.theta,
+                ACTUATION_BAND_SIGMAS * error.k,
+            )
+    }
+
     /// The scenario's hopper and plant on `ground` under `disturbances`, sensing `sensing`.
     fn world<'a>(
         &'a self,
@@ -357,8 +378,7 @@ impl Prepared {
                 (world.run(s.start, &mut executive), executive)
             }
             Plant::Slip(slip) => {
-                let mut gait =
-                    SlipGait::new(executive, s.params, slip).with_recovery(s.slip_recovery);
+                let mut gait = self.gait(executive, slip);
                 (world.run(s.start, &mut gait), gait.into_inner())
             }
         };
@@ -393,9 +413,7 @@ impl Prepared {
                 (run, executive.decisions().to_vec())
             }
             Plant::Slip(slip) => {
-                let mut gait = SlipGait::new(executive, s.params, slip)
-                    .with_terrain(s.sensed.clone())
-                    .with_recovery(s.slip_recovery);
+                let mut gait = self.gait(executive, slip).with_terrain(s.sensed.clone());
                 let run = world.run(s.start, &mut gait);
                 (run, gait.inner().decisions().to_vec())
             }

@@ -264,3 +264,53 @@ fn the_ground_band_makes_the_hand_over_hold_with_the_ground_off_its_map() {
         assert!(d >= margin, "depth {d} with the ground moved by {dz}");
     }
 }
+
+#[test]
+fn the_actuation_band_makes_the_hand_over_hold_with_the_control_off() {
+    let params = Params::default();
+    let slip = SlipParams::default();
+    let x = Apex::new(0.3, 1.3, 1.1);
+    let goal = Apex::new(3.3, 1.3, 1.1);
+    let (lo, hi) = (0.9, 1.3);
+    let (angle, stiffness) = (0.03, 0.03);
+    let margin = SlipGait::<Band>::HAND_OVER_MARGIN;
+    let depth = |a: &Apex| Band { goal, lo, hi }.hand_over_depth(3, a);
+    let off = |u: &SlipControl| {
+        [
+            SlipControl::new(u.touchdown_angle - angle, u.compression, u.decompression),
+            SlipControl::new(u.touchdown_angle + angle, u.compression, u.decompression),
+            SlipControl::new(
+                u.touchdown_angle,
+                u.compression * (1.0 - stiffness),
+                u.decompression * (1.0 + stiffness),
+            ),
+            SlipControl::new(
+                u.touchdown_angle,
+                u.compression * (1.0 + stiffness),
+                u.decompression * (1.0 - stiffness),
+            ),
+        ]
+    };
+    let worst = |u: &SlipControl| {
+        off(u)
+            .iter()
+            .map(|v| {
+                apex_map(&params, &slip, &x, v, 0.0)
+                    .and_then(|n| depth(&n))
+                    .unwrap_or(-1.0)
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    // Without the band the chosen control loses the margin when the actuator errs.
+    let mut bare = SlipGait::new(Band { goal, lo, hi }, params, slip).with_ground_band(0.0);
+    let u = bare.decide(&x).unwrap().slip.unwrap().control;
+    assert!(worst(&u) < margin, "worst depth {}", worst(&u));
+    // With it, the next apex hands over with the margin under every error of the band.
+    let mut gait = SlipGait::new(Band { goal, lo, hi }, params, slip)
+        .with_ground_band(0.0)
+        .with_actuation_band(angle, stiffness);
+    let u = gait.decide(&x).unwrap().slip.unwrap().control;
+    let next = apex_map(&params, &slip, &x, &u, 0.0).unwrap();
+    assert!(depth(&next).is_some_and(|d| d >= margin));
+    assert!(worst(&u) >= margin, "worst depth {}", worst(&u));
+}
