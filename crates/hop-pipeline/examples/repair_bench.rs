@@ -62,15 +62,9 @@ fn main() {
         executive: p.mapping_executive().expect("a mapping scenario"),
         changes: Vec::new(),
     };
-    let run = hop_sim::World {
-        params: &s.params,
-        plant: &s.plant,
-        ground: &s.actual,
-        disturbances: &s.disturbances,
-        config: &s.sim,
-        sensing: &s.sensing.sensor,
-    }
-    .run(s.start, &mut rec);
+    let run = p
+        .world(&s.actual, &s.disturbances, &s.sensing.sensor)
+        .run(s.start, &mut rec);
     let generation = &s.generation;
     if args.get(1).map(String::as_str) == Some("--once") {
         let what = args.get(2).map_or("none", String::as_str);

@@ -347,7 +347,7 @@ impl Prepared {
     }
 
     /// The scenario's hopper and plant on `ground` under `disturbances`, sensing `sensing`.
-    fn world<'a>(
+    pub fn world<'a>(
         &'a self,
         ground: &'a Terrain,
         disturbances: &'a Disturbances,

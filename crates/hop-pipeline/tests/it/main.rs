@@ -304,15 +304,9 @@ fn run_checked(p: &Prepared) -> (hop_sim::Run, usize) {
         generation: s.generation.clone(),
         repairs: 0,
     };
-    let run = hop_sim::World {
-        params: &s.params,
-        plant: &s.plant,
-        ground: &s.actual,
-        disturbances: &s.disturbances,
-        config: &s.sim,
-        sensing: &s.sensing.sensor,
-    }
-    .run(s.start, &mut checked);
+    let run = p
+        .world(&s.actual, &s.disturbances, &s.sensing.sensor)
+        .run(s.start, &mut checked);
     (run, checked.repairs)
 }
 
