@@ -222,6 +222,9 @@ impl<C> SlipGait<C> {
     /// Smallest safety depth of the next domain the search accepts without preferring depth.
     pub const HAND_OVER_MARGIN: Real = 0.2;
 
+    /// Largest relative stiffness band of [`Self::with_actuation_band`].
+    pub const MAX_STIFFNESS_BAND: Real = 0.5;
+
     /// Default ground band, m: a hand-over must hold with the ground under the next touchdown
     /// up to this much lower or higher than mapped ([`Self::with_ground_band`]).
     pub const GROUND_BAND: Real = 0.1;
@@ -269,12 +272,13 @@ impl<C> SlipGait<C> {
     /// apart by the relative `stiffness` both ways (`K_c (1 + e), K_d (1 - e)` for `e = -s, +s`,
     /// the energy's worst cases), each with the ground as mapped. The depth is the smallest over
     /// these and the ground band, and a hop that fails under any of them puts the chosen control
-    /// at risk. Non-finite or negative values are taken as 0.
+    /// at risk. Non-finite or negative values are taken as 0, a stiffness band above
+    /// [`Self::MAX_STIFFNESS_BAND`] as that (a stiffness must stay positive).
     pub fn with_actuation_band(mut self, angle: Real, stiffness: Real) -> Self {
         let clean = |v: Real| if v.is_finite() && v > 0.0 { v } else { 0.0 };
         self.actuation_band = ActuationBand {
             angle: clean(angle),
-            stiffness: clean(stiffness),
+            stiffness: clean(stiffness).min(Self::MAX_STIFFNESS_BAND),
         };
         self
     }
@@ -385,8 +389,9 @@ impl<C: HandOver> SlipGait<C> {
     }
 
     /// The hand-over depth of the control `u` whose next apex is `apex` (over the ground as
-    /// mapped): with a ground band `b > 0`, the smallest depth over the ground as mapped and
-    /// moved by `-b` and `+b` (`None` when any of the three hands over to no later domain).
+    /// mapped): the smallest depth over that hop and every perturbation of
+    /// [`Self::perturbations`] (the ground band, the actuation band; `None` when any of these
+    /// hops hands over to no later domain).
     fn depth(
         &self,
         measured: &Apex,
@@ -491,7 +496,8 @@ impl<C: HandOver> SlipGait<C> {
     }
 
     /// The recovery search (module doc): the control whose next apex, over the ground as mapped
-    /// and moved by the ground band, lies in a domain of the plan at least
+    /// and under every perturbation (the ground band, the actuation band), lies in a domain of
+    /// the plan at least
     /// [`Self::HAND_OVER_MARGIN`] deep, at the lowest priority (nearest the goal); failing that
     /// the deepest such apex. `None` without a gait map or when no control found reaches a domain.
     fn recovery_search(&self, measured: &Apex) -> Option<Recovery> {
@@ -508,9 +514,9 @@ impl<C: HandOver> SlipGait<C> {
         )
     }
 
-    /// A recovery candidate: the worst priority and depth over the ground band of where the
-    /// control `x` (`phi`, `ln K_c`, `ln K_d`) takes the next apex; `None` when any of the three
-    /// apexes is in no domain or the hop fails on the gait's map.
+    /// A recovery candidate: the worst priority and depth over the hop as mapped and every
+    /// perturbation of where the control `x` (`phi`, `ln K_c`, `ln K_d`) takes the next apex;
+    /// `None` when any of these apexes is in no domain or a hop fails on the gait's map.
     fn recovery_candidate(&self, measured: &Apex, x: Vector3) -> Option<Recovery> {
         let u = SlipControl::new(x.x, x.y.exp(), x.z.exp());
         let apex = self.gait_map(measured, &u, 0.0)?;
@@ -616,7 +622,8 @@ enum Perturbation {
 }
 
 /// A recovery candidate: a control, its next apex over the ground as mapped, and the worst
-/// priority and safety depth over the ground band of the domains its next apexes land in.
+/// priority and safety depth, over the hop as mapped and every perturbation, of the domains its
+/// next apexes land in.
 #[derive(Debug, Clone, Copy)]
 struct Recovery {
     x: Vector3,
@@ -707,7 +714,9 @@ impl<C: Controller + HandOver> Controller for SlipGait<C> {
             solution.apex = deadbeat.miss.is_finite().then_some(deadbeat.apex);
             solution.residual = deadbeat.miss;
             let mut hand_over = deadbeat.depth;
-            if deadbeat.miss > self.options.tolerance
+            // An exact deadbeat (to `G_s`, on the gait's map) is kept as it is.
+            let searched = deadbeat.miss > self.options.tolerance;
+            if searched
                 && let Some(best) = self.hand_over_search(measured, &goal, ground, from, deadbeat)
             {
                 solution.control =
@@ -717,12 +726,13 @@ impl<C: Controller + HandOver> Controller for SlipGait<C> {
                 solution.residual = best.miss;
                 hand_over = best.depth;
             }
-            // No control near the deadbeat's hands over over the whole ground band: a recovery
-            // hop (into a domain over the whole band) when it makes progress along the plan,
-            // or whatever its priority when the chosen control is at risk: its next apex, as
-            // mapped, lies in no domain, or its hop fails on the gait's map with the ground as
-            // mapped or moved by the band (a foot in a hole, off the map, on a wall's face).
-            if self.recovery && hand_over.is_none() {
+            // No control of the hand-over search hands over under every perturbation (the
+            // ground band, the actuation band): a recovery hop (into a domain under every
+            // perturbation) when it makes progress along the plan, or whatever its priority
+            // when the chosen control is at risk: its next apex, as mapped, lies in no domain,
+            // or its hop fails on the gait's map under a perturbation (a foot in a hole, off the
+            // map, on a wall's face).
+            if self.recovery && searched && hand_over.is_none() {
                 let at_risk = self.at_risk(measured, &solution, ground);
                 let current = self.inner.priority(from);
                 if let Some(found) = self.recovery_search(measured).filter(|r| {

@@ -413,7 +413,9 @@ impl Controller for MappingExecutive {
 }
 
 /// What a SLIP gait asks of the plan ([`hop_executive::SlipGait`]): the current plan's answers
-/// over the current network, and the current map as the gait's map.
+/// over the current network, and the current map as the gait's map. `selected_at` is the
+/// reactive executive's choice (the highest-priority domain holding the apex), an approximation
+/// of this executive's own, which over unknown terrain may prefer an observed hand-over.
 impl HandOver for MappingExecutive {
     fn hand_over_depth(&self, from: usize, x: &Apex) -> Option<Real> {
         self.view()?.hand_over_depth(from, x)

@@ -31,8 +31,10 @@ pub struct SlipCommand {
     pub residual: Real,
     /// Gauss-Newton iterations of the deadbeat (0 for a replayed control).
     pub iterations: usize,
-    /// A recovery hop: no policy's domain held the measured apex, and the control aims the next
-    /// apex into the domain of any instance instead of at a goal point.
+    /// A recovery hop of the SLIP gait (`hop_executive::SlipGait`): the control aims the next
+    /// apex into a domain of the plan instead of at the goal point, because no domain held the
+    /// measured apex (`policy` is then `None`), or no control found handed over and the chosen
+    /// one would end the run, or the recovery hands over further along the plan.
     pub recovery: bool,
 }
 
