@@ -20,18 +20,21 @@
 //! subject to `depth(X') >= margin` ([`SlipGait::HAND_OVER_MARGIN`], 0 from a goal instance,
 //! whose goal is the plan's), where the depth is the smallest hand-over depth over the ground
 //! as mapped and moved by `-b` and `+b` ([`SlipGait::GROUND_BAND`]: the hand-over must survive a
-//! ground that is not where the map says); failing that it takes the deepest such hand-over
+//! ground that is not where the map says) and, with an actuation band
+//! ([`SlipGait::with_actuation_band`]), over the control off by the actuator's error; failing
+//! that it takes the deepest such hand-over
 //! found, failing that the smallest miss of a control that hops on the gait's map, and failing
 //! that the deadbeat's control.
 //!
 //! Recovery hops (on by default, [`SlipGait::with_recovery`]): where the method would end, at an
 //! apex no domain holds, a search over the whole control limits for a next apex in a domain of
-//! the plan ([`HandOver::selected_at`]) over the whole ground band: a depth of at least
+//! the plan ([`HandOver::selected_at`]) under every perturbation: a depth of at least
 //! [`SlipGait::HAND_OVER_MARGIN`] first, then the lowest priority, then the deepest. The same
-//! search replaces the hand-over search's choice when nothing handed over over the band and
-//! either that choice is at risk (its next apex, as mapped, is in no domain, or its hop fails on
-//! the gait's map with the ground as mapped or moved by the band) or the recovery, with the
-//! margin, lands at a lower priority than the running instance's.
+//! search replaces the hand-over search's choice (never an exact deadbeat) when nothing handed
+//! over under every perturbation (the ground band, and the actuation band of
+//! [`SlipGait::with_actuation_band`]) and either that choice is at risk (its next apex, as
+//! mapped, is in no domain, or its hop fails on the gait's map under a perturbation) or the
+//! recovery, with the margin, lands at a lower priority than the running instance's.
 
 use hop_dynamics::{Apex, Params, Real, Vector2, Vector3};
 use hop_sim::{Command, Controller, FnController, Observation, SlipCommand};
