@@ -216,6 +216,15 @@ fn slip_summary(policies: &[hop_regions::Policy], runs: &[hop_pipeline::StudyRun
     );
 }
 
+/// One run drawn in a mapping study's figure: its label, the body's path, where it crashed and
+/// the apexes of its recovery hops.
+struct Drawn {
+    label: &'static str,
+    path: Vec<hop_dynamics::Vector2>,
+    crash: Option<hop_dynamics::Vector2>,
+    recoveries: Vec<hop_dynamics::Vector2>,
+}
+
 /// A new sensed map per seed (when the scenario has `sensed_error`), prepared from scratch, then
 /// the reactive, mapping and open-loop runs with that seed's disturbances.
 fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()> {
@@ -241,12 +250,8 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
     let bar = indicatif::ProgressBar::new(args.seeds);
     let mut outcomes: Vec<[String; 3]> = Vec::new();
     let mut failed = Vec::new();
-    // The figure's runs (the first 20 seeds; one terrain only): label, path, crash point.
-    let mut drawn: Vec<(
-        &'static str,
-        Vec<hop_dynamics::Vector2>,
-        Option<hop_dynamics::Vector2>,
-    )> = Vec::new();
+    // The figure's runs (the first 20 seeds; one terrain only).
+    let mut drawn: Vec<Drawn> = Vec::new();
     // The first seed's model and scenario, for the figure.
     let mut first: Option<(hop_regions::Model, hop_scenario::Scenario)> = None;
     for seed in args.first_seed..args.first_seed.saturating_add(args.seeds) {
@@ -306,18 +311,16 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
             if first.is_none() {
                 first = Some((prepared.model.clone(), s.clone()));
             }
-            drawn.push((
-                "open_loop",
-                runs.open_loop.path.clone(),
-                crash_point(&runs.open_loop, s),
-            ));
-            drawn.push((
-                "reactive",
-                runs.reactive.path.clone(),
-                crash_point(&runs.reactive, s),
-            ));
-            if let Some(m) = &runs.mapping {
-                drawn.push(("mapping", m.run.path.clone(), crash_point(&m.run, s)));
+            for (label, run) in [("open_loop", &runs.open_loop), ("reactive", &runs.reactive)]
+                .into_iter()
+                .chain(runs.mapping.as_ref().map(|m| ("mapping", &m.run)))
+            {
+                drawn.push(Drawn {
+                    label,
+                    path: run.path.clone(),
+                    crash: crash_point(run, s),
+                    recoveries: hop_report::recovery_apexes(run),
+                });
             }
         }
         bar.inc(1);
@@ -362,7 +365,7 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
     }
     if let Some((model, s)) = &first {
         // The runs in order: open loop under reactive under mapping.
-        drawn.sort_by_key(|(label, ..)| match *label {
+        drawn.sort_by_key(|d| match d.label {
             "open_loop" => 0,
             "reactive" => 1,
             _ => 2,
@@ -379,11 +382,11 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
         );
         let trajectories = drawn
             .iter()
-            .map(|(label, path, crash)| Trajectory {
-                label,
-                path,
-                crash: *crash,
-                recoveries: &[],
+            .map(|d| Trajectory {
+                label: d.label,
+                path: &d.path,
+                crash: d.crash,
+                recoveries: &d.recoveries,
             })
             .collect();
         // Every seed has its own sensed map: none is drawn.
