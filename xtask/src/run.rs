@@ -118,15 +118,20 @@ fn print_report(p: &Prepared, runs: &Runs) {
         }
     }
     if let Some(m) = &runs.mapping {
-        // Its policy ids change at every repair: the names are the executive's own record.
+        // Its policy ids change at every repair: the names and sections are the executive's
+        // own record.
         let mut rows = hop_report::slip_hop_rows_by(&m.run, |_, _| None);
         if !rows.is_empty() {
             for r in &mut rows {
                 r.policy = m.names.get(r.hop).and_then(|(name, _)| name.clone());
+                let span = m.sections.get(r.hop).copied().flatten();
+                r.outside_section = span
+                    .zip(r.foot)
+                    .map(|(s, foot)| (s.lo - foot).max(foot - s.hi).max(0.0));
             }
             crate::say!();
             crate::say!(
-                "SLIP hops of the mapping run (miss: |apex - G_s|; resid: deadbeat on the map; outside: not kept, the policies change at repairs):"
+                "SLIP hops of the mapping run (miss: |apex - G_s|; resid: deadbeat on the map; outside: foot beyond the section):"
             );
             crate::say!("{}", hop_report::slip_hop_table_of(&rows).trim_end());
         }

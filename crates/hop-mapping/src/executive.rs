@@ -91,6 +91,8 @@ pub struct MappingExecutive {
     decisions: Vec<Option<Decision>>,
     /// Per decision: the selected policy's name and the name of the one it prepares.
     names: Vec<(Option<String>, Option<String>)>,
+    /// Per decision: the span of the selected policy's section.
+    sections: Vec<Option<Interval>>,
     /// Priority of the last instance chosen under the current plan.
     last_priority: Option<Real>,
 }
@@ -116,6 +118,7 @@ impl MappingExecutive {
             log: Vec::new(),
             decisions: Vec::new(),
             names: Vec::new(),
+            sections: Vec::new(),
             last_priority: None,
         })
     }
@@ -154,6 +157,12 @@ impl MappingExecutive {
     /// not ids: ids change with every repair).
     pub fn names(&self) -> &[(Option<String>, Option<String>)] {
         &self.names
+    }
+
+    /// Per decision: the span of the selected policy's section (its policy ids change at every
+    /// repair, so the span is kept, not the id).
+    pub fn sections(&self) -> &[Option<Interval>] {
+        &self.sections
     }
 
     /// Every decision, in order (`None`: no policy).
@@ -402,6 +411,11 @@ impl Controller for MappingExecutive {
         let next = chosen.and_then(|(_, next)| next).and_then(name);
         self.names
             .push((decision.and_then(|d| name(d.policy)), next));
+        self.sections.push(
+            decision
+                .and_then(|d| policies.get(d.policy))
+                .map(|p| p.section().span()),
+        );
         self.decisions.push(decision);
         self.last_priority = decision.map(|d| d.priority);
         decision.map(|d| Command {

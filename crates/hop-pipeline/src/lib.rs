@@ -146,6 +146,8 @@ pub struct MappingRun {
     pub decisions: Vec<Option<Decision>>,
     /// Per apex: the selected policy's name and the name of the policy it hands over to.
     pub names: Vec<(Option<String>, Option<String>)>,
+    /// Per apex: the span of the selected policy's section.
+    pub sections: Vec<Option<Interval>>,
     /// The policies and graph at the end of the run (over the final map).
     pub network: Network,
 }
@@ -387,6 +389,7 @@ impl Prepared {
             log: executive.log().to_vec(),
             decisions: executive.decisions().to_vec(),
             names: executive.names().to_vec(),
+            sections: executive.sections().to_vec(),
             network: executive.network().clone(),
         })
     }
