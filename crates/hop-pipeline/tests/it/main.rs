@@ -256,6 +256,29 @@ fn the_mapping_executive_sees_the_missed_hole_and_wall_in_time() {
     assert!(changes >= 2, "the hole and the wall change the map");
 }
 
+/// On hidden.ron, once the scan has shown the hole and the wall, the ball lands where the
+/// mapping executive meant it to: every touchdown of its run lies on the section of the policy it
+/// selected at that apex (the sections kept per decision, `MappingRun::sections`).
+#[test]
+fn every_mapping_touchdown_lands_on_the_selected_section() {
+    let (_, runs) = scenario("hidden");
+    let m = runs.mapping.expect("hidden.ron runs the mapping executive");
+    assert_eq!(m.sections.len(), m.decisions.len());
+    let mut landed = 0;
+    for (hop, (record, span)) in m.run.apexes.iter().zip(&m.sections).enumerate() {
+        assert_eq!(span.is_some(), m.decisions[hop].is_some(), "hop {hop}");
+        if let (Some(td), Some(span)) = (record.touchdown, span) {
+            assert!(
+                span.lo - 1e-9 <= td.x && td.x <= span.hi + 1e-9,
+                "hop {hop}: touchdown at {} off the section {span:?}",
+                td.x
+            );
+            landed += 1;
+        }
+    }
+    assert!(landed >= 10, "{landed} touchdowns");
+}
+
 /// The mapping executive, checked after every repair against a construction from scratch.
 struct Checked {
     executive: hop_mapping::MappingExecutive,
