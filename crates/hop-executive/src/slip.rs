@@ -418,9 +418,9 @@ impl<C: HandOver> SlipGait<C> {
         from: usize,
         x: Vector3,
     ) -> Option<Candidate> {
-        let u = SlipControl::new(x.x, x.y.exp(), x.z.exp());
+        let u = control_at(x);
         let apex = self.gait_map(measured, &u, ground)?;
-        let miss = (apex.to_vec3() - goal.to_vec3()).abs().max_element();
+        let miss = apex.max_abs_diff(goal);
         if !miss.is_finite() {
             return None;
         }
@@ -440,7 +440,7 @@ impl<C: HandOver> SlipGait<C> {
             return None;
         }
         let found = self.recovery_search(measured)?;
-        let control = self.slip.clamp(&found.control());
+        let control = self.slip.clamp(&control_at(found.x));
         tracing::info!(
             ?measured,
             next = ?found.apex,
@@ -449,14 +449,16 @@ impl<C: HandOver> SlipGait<C> {
             "SLIP recovery hop"
         );
         self.recoveries += 1;
-        let mut command = Command::slip(control);
-        command.slip = Some(SlipCommand {
-            control,
-            residual: Real::NAN,
-            iterations: 0,
-            recovery: true,
-        });
-        Some(command)
+        // No goal point: no residual.
+        Some(Command {
+            slip: Some(SlipCommand {
+                control,
+                residual: Real::NAN,
+                iterations: 0,
+                recovery: true,
+            }),
+            ..Command::slip(control)
+        })
     }
 
     /// The search for a control whose next apex hands over (module doc), from the deadbeat's
@@ -521,7 +523,7 @@ impl<C: HandOver> SlipGait<C> {
     /// perturbation of where the control `x` (`phi`, `ln K_c`, `ln K_d`) takes the next apex;
     /// `None` when any of these apexes is in no domain or a hop fails on the gait's map.
     fn recovery_candidate(&self, measured: &Apex, x: Vector3) -> Option<Recovery> {
-        let u = SlipControl::new(x.x, x.y.exp(), x.z.exp());
+        let u = control_at(x);
         let apex = self.gait_map(measured, &u, 0.0)?;
         let (mut priority, mut depth) = self.inner.selected_at(&apex)?;
         for perturbation in self.perturbations() {
@@ -604,6 +606,11 @@ impl<C: HandOver> SlipGait<C> {
     }
 }
 
+/// The SLIP control at the search's point `x = (phi, ln K_c, ln K_d)`.
+fn control_at(x: Vector3) -> SlipControl {
+    SlipControl::new(x.x, x.y.exp(), x.z.exp())
+}
+
 /// The actuator's error a hand-over must survive ([`SlipGait::with_actuation_band`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 struct ActuationBand {
@@ -636,11 +643,6 @@ struct Recovery {
 }
 
 impl Recovery {
-    /// The control `(phi, exp x.y, exp x.z)`.
-    fn control(&self) -> SlipControl {
-        SlipControl::new(self.x.x, self.x.y.exp(), self.x.z.exp())
-    }
-
     /// `true` when `self` is better than `other`: a depth of at least `margin` beats a smaller
     /// one; between two with the margin, the lower priority (nearer the goal), then the deeper;
     /// between two without, the deeper.
@@ -703,7 +705,7 @@ impl<C: Controller + HandOver> Controller for SlipGait<C> {
                     Some(apex) => Candidate {
                         x,
                         apex,
-                        miss: (apex.to_vec3() - goal.to_vec3()).abs().max_element(),
+                        miss: apex.max_abs_diff(&goal),
                         depth: self.depth(measured, &u, ground, from, &apex),
                     },
                     None => Candidate {
@@ -722,9 +724,7 @@ impl<C: Controller + HandOver> Controller for SlipGait<C> {
             if searched
                 && let Some(best) = self.hand_over_search(measured, &goal, ground, from, deadbeat)
             {
-                solution.control =
-                    self.slip
-                        .clamp(&SlipControl::new(best.x.x, best.x.y.exp(), best.x.z.exp()));
+                solution.control = self.slip.clamp(&control_at(best.x));
                 solution.apex = Some(best.apex);
                 solution.residual = best.miss;
                 hand_over = best.depth;
@@ -744,9 +744,9 @@ impl<C: Controller + HandOver> Controller for SlipGait<C> {
                             && current.is_some_and(|p| r.priority < p))
                 }) {
                     self.recoveries += 1;
-                    solution.control = self.slip.clamp(&found.control());
+                    solution.control = self.slip.clamp(&control_at(found.x));
                     solution.apex = Some(found.apex);
-                    solution.residual = (found.apex.to_vec3() - goal.to_vec3()).abs().max_element();
+                    solution.residual = found.apex.max_abs_diff(&goal);
                     recovery = true;
                 }
             }
