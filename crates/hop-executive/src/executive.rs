@@ -202,11 +202,12 @@ impl<'a> Executive<'a> {
 
     /// The same choice by a plain scan of the whole order (the reference for tests).
     pub fn select_by_scan(&self, measured: &Apex) -> Option<usize> {
+        let view = self.view();
         self.plan
             .order()
             .iter()
             .copied()
-            .find(|&id| self.view().holds(id, measured))
+            .find(|&id| view.holds(id, measured))
     }
 
     /// The full decision at `measured`: instance, goal point, priority and control.

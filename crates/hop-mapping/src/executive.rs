@@ -279,15 +279,11 @@ impl MappingExecutive {
 
     /// The decision at `measured` over the current plan, with the policy it hands over to.
     fn decide_at(&self, measured: &Apex) -> Option<(Decision, Option<usize>)> {
-        let plan = self.plan.as_ref()?;
+        let view = self.view()?;
+        let plan = view.plan;
         let n = &self.network;
         let policies = &n.generated.policies;
-        let holds = |id: &usize| {
-            policies.get(*id).is_some_and(|p| {
-                p.domain_box().is_some_and(|b| b.contains(measured))
-                    && p.domain_contains(&n.model, measured)
-            })
-        };
+        let holds = |id: &usize| view.holds(*id, measured);
         let candidates = self.index.candidates(measured.y);
         let last = self.last_priority.unwrap_or(Real::INFINITY);
         let decide = |id: usize, goal: Apex, next: Option<usize>, value: Real| {
@@ -369,7 +365,7 @@ impl MappingExecutive {
             // Only instances that make progress along this plan (priority below the last one's),
             // so that preferring observed ground cannot loop; the best of them by observed steps.
             let progress = |id: &usize| plan.instance(*id).is_some_and(|i| i.priority < last);
-            let first = candidates.iter().copied().find(|id| holds(id));
+            let first = view.select(measured);
             let mut best: Option<(usize, usize)> = None;
             for id in holding.filter(progress) {
                 let steps = observed_steps(id);
