@@ -156,12 +156,6 @@ pub struct MappingRun {
 /// (`SlipGait::with_actuation_band`; measurements in `docs/slip.md`, "Actuation band").
 pub const ACTUATION_BAND_SIGMAS: Real = 2.0;
 
-/// The reactive and open-loop runs sense nothing (only the mapping executive uses what is sensed).
-const NOTHING_SENSED: Sensing = Sensing {
-    touchdown: false,
-    horizon: None,
-};
-
 /// Generates the policies, builds the graph and plans. `progress` is called once per policy
 /// during the graph construction. With `disturbances.sensed_height_error > 0` the planner's map
 /// is first [`perturbed_sensed`] with the scenario's seed.
@@ -408,7 +402,7 @@ impl Prepared {
     ) -> (Run, Vec<Option<Decision>>) {
         let s = &self.scenario;
         let executive = Executive::new(&self.model, &self.generated.policies, &self.plan);
-        let world = self.world(terrain, disturbances, &NOTHING_SENSED);
+        let world = self.world(terrain, disturbances, &Sensing::NOTHING);
         match s.plant {
             Plant::Ball => {
                 let mut executive = executive;
@@ -426,7 +420,7 @@ impl Prepared {
     /// The open-loop replay of `plan` on the actual terrain.
     fn open_loop_run(&self, plan: &OpenPlan, disturbances: &Disturbances) -> Run {
         let s = &self.scenario;
-        let world = self.world(&s.actual, disturbances, &NOTHING_SENSED);
+        let world = self.world(&s.actual, disturbances, &Sensing::NOTHING);
         match (&s.plant, plan) {
             (Plant::Slip(slip), OpenPlan::Slip(controls)) => {
                 world.run(s.start, &mut SlipOpenLoop::new(controls.clone(), slip))

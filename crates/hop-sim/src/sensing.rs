@@ -12,7 +12,7 @@ use hop_terrain::{PieceSpec, Surface, Terrain};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-/// What the hopper senses.
+/// What the hopper senses (`Sensing::default()` is [`Sensing::NOTHING`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sensing {
     /// Report the ground height under the foot at each touchdown.
@@ -23,6 +23,12 @@ pub struct Sensing {
 }
 
 impl Sensing {
+    /// Nothing sensed, as a constant (for a `World` that outlives its statement).
+    pub const NOTHING: Sensing = Sensing {
+        touchdown: false,
+        horizon: None,
+    };
+
     /// `true` when nothing is sensed.
     pub fn is_off(&self) -> bool {
         !self.touchdown && self.horizon.is_none()

@@ -104,6 +104,8 @@ fn touchdowns_and_scans_report_the_actual_terrain() {
 
 #[test]
 fn sensing_changes_nothing_of_the_run() {
+    assert_eq!(Sensing::NOTHING, Sensing::default());
+    assert!(Sensing::NOTHING.is_off());
     let actual = world();
     let disturbances = Disturbances {
         seed: 3,
