@@ -120,15 +120,11 @@ fn print_report(p: &Prepared, runs: &Runs) {
     if let Some(m) = &runs.mapping {
         // Its policy ids change at every repair: the names and sections are the executive's
         // own record.
-        let mut rows = hop_report::slip_hop_rows_by(&m.run, |_, _| None);
+        let rows = hop_report::slip_hop_rows_by(&m.run, |apex, _| {
+            let name = m.names.get(apex)?.0.clone()?;
+            Some((name, m.sections.get(apex).copied().flatten()?))
+        });
         if !rows.is_empty() {
-            for r in &mut rows {
-                r.policy = m.names.get(r.hop).and_then(|(name, _)| name.clone());
-                let span = m.sections.get(r.hop).copied().flatten();
-                r.outside_section = span
-                    .zip(r.foot)
-                    .map(|(s, foot)| (s.lo - foot).max(foot - s.hi).max(0.0));
-            }
             crate::say!();
             crate::say!(
                 "SLIP hops of the mapping run (miss: |apex - G_s|; resid: deadbeat on the map; outside: foot beyond the section):"

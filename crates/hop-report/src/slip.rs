@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use hop_dynamics::Real;
+use hop_dynamics::{Interval, Real};
 use hop_regions::Policy;
 use hop_sim::Run;
 
@@ -36,14 +36,19 @@ pub struct SlipHopRow {
 
 /// The rows of a SLIP run (empty for a ball run), its policy ids those of `policies`.
 pub fn slip_hop_rows(run: &Run, policies: &[Policy]) -> Vec<SlipHopRow> {
-    slip_hop_rows_by(run, |_, id| policies.get(id))
+    slip_hop_rows_by(run, |_, id| {
+        policies
+            .get(id)
+            .map(|p| (p.name().to_string(), p.section().span()))
+    })
 }
 
-/// [`slip_hop_rows`] with the policy of each apex looked up by `policy(apex index, id)` (a
-/// mapping run renumbers its policies at every repair).
-pub fn slip_hop_rows_by<'p>(
+/// [`slip_hop_rows`] with the selected policy's name and section span at each apex looked up by
+/// `selected(apex index, id)` (a mapping run renumbers its policies at every repair, so it
+/// answers from its own record).
+pub fn slip_hop_rows_by(
     run: &Run,
-    policy: impl Fn(usize, usize) -> Option<&'p Policy>,
+    selected: impl Fn(usize, usize) -> Option<(String, Interval)>,
 ) -> Vec<SlipHopRow> {
     let mut rows = Vec::new();
     for (i, record) in run.apexes.iter().enumerate() {
@@ -51,20 +56,22 @@ pub fn slip_hop_rows_by<'p>(
             continue;
         };
         let command = record.command;
-        let policy = command.and_then(|c| c.policy).and_then(|id| policy(i, id));
+        let policy = command
+            .and_then(|c| c.policy)
+            .and_then(|id| selected(i, id));
         let next = run.apexes.get(i + 1).filter(|_| record.liftoff.is_some());
         let miss = match (command.and_then(|c| c.goal), next) {
             (Some(goal), Some(n)) => Some(n.state.max_abs_diff(&goal)),
             _ => None,
         };
         let landed = record.touchdown.is_some();
-        let outside = policy.filter(|_| landed).map(|p| {
-            let s = p.section();
-            (s.start - slip.foot.x).max(slip.foot.x - s.end).max(0.0)
-        });
+        let outside = policy
+            .as_ref()
+            .filter(|_| landed)
+            .map(|(_, s)| (s.lo - slip.foot.x).max(slip.foot.x - s.hi).max(0.0));
         rows.push(SlipHopRow {
             hop: i,
-            policy: policy.map(|p| p.name().to_string()),
+            policy: policy.map(|(name, _)| name),
             miss,
             // A recovery hop without a goal point has no residual (NaN).
             residual: command
