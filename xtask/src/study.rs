@@ -166,10 +166,17 @@ fn check_study_steps(s: &hop_scenario::Scenario, seeds: u64) -> anyhow::Result<(
 /// For a SLIP plant: over every reactive hop of the study, the deadbeat residual, the miss of the
 /// goal point, and where the foot landed against the chosen policy's section.
 fn slip_summary(policies: &[hop_regions::Policy], runs: &[hop_pipeline::StudyRun]) {
-    let rows: Vec<_> = runs
+    // Per run, its hop rows (once: the recovery count below reads them too).
+    let per_run: Vec<_> = runs
         .iter()
-        .flat_map(|r| hop_report::slip_hop_rows(&r.reactive, policies))
+        .map(|r| {
+            (
+                hop_report::slip_hop_rows(&r.reactive, policies),
+                &r.reactive,
+            )
+        })
         .collect();
+    let rows: Vec<_> = per_run.iter().flat_map(|(rows, _)| rows).collect();
     if rows.is_empty() {
         return;
     }
@@ -197,12 +204,9 @@ fn slip_summary(policies: &[hop_regions::Policy], runs: &[hop_pipeline::StudyRun
         quantiles(landed.iter().copied().filter(|&d| d > 0.0).collect()),
         quantiles(ahead.iter().map(|a| a.abs()).collect()),
     );
-    let recovering: Vec<_> = runs
+    let recovering: Vec<_> = per_run
         .iter()
-        .map(|r| {
-            let rows = hop_report::slip_hop_rows(&r.reactive, policies);
-            (rows.iter().filter(|h| h.recovery).count(), &r.reactive)
-        })
+        .map(|(rows, run)| (rows.iter().filter(|h| h.recovery).count(), run))
         .filter(|(n, _)| *n > 0)
         .collect();
     crate::say!(
