@@ -7,7 +7,8 @@
 //!                    y_td = y + yd sqrt(2 (z - z_v) / g) in [a', b'],  descent in free space }
 //! ```
 //! `[a', b']` is the section `[a, b]` shrunk by [`EDGE_MARGIN`] at an end where its flat ground
-//! ends ([`Section::touchdown_range`]), so that a state of `D` really lands on its foothold.
+//! ends ([`Section::touchdown_range`]), so that a state of `D` really lands on its foothold; and
+//! "in free space" means keeping [`CORNER_MARGIN`] from every higher piece, for the same reason.
 //! Feasible goal set: the apexes `X* = (y*, z*, yd*)` that the deadbeat control reaches from every
 //! state of `D` with a control in `U`, with `yd*` in the kind's outgoing range and the ascent (and
 //! the stance shift) in free space. With `s = sqrt(2 g (z* - z_v))`, `v' = (yd*, s)` and
@@ -43,6 +44,16 @@ pub const BOUND_SLACK: Real = 1e-12;
 /// and hitting the wall's face or missing the edge. 1e-9 m is a thousand times that round-off and
 /// far below any physical resolution (see `docs/method.md`).
 pub const EDGE_MARGIN: Real = 1e-9;
+
+/// How far the descent of a state of `D` and the ascent of a goal of `G_f` must keep from every
+/// piece higher than the section's virtual surface, in each coordinate, m (above its top, beside
+/// its faces: `Terrain::arc_clears`). An arc that grazes a corner, or whose apex lies a rounding
+/// error before a wall's face, is in free space exactly, but the simulator's round-off (about
+/// 1e-14 m) decides whether it passes or hits the face, or lands on the higher piece instead of
+/// the section beyond it: found by simulating states and goals bisected onto these boundaries
+/// (2.6 % of them on fig7), all of which the margin removes. The same size as [`EDGE_MARGIN`],
+/// for the same reason.
+pub const CORNER_MARGIN: Real = 1e-9;
 
 /// The planner's model of the world: hopper parameters and the *virtual* sensed terrain.
 #[derive(Debug, Clone, PartialEq)]
@@ -346,7 +357,8 @@ impl Policy {
     /// Exact test of `x in D`. The envelope bounds (speed, minimum height, energy) are compared
     /// with a slack of [`BOUND_SLACK`], so that a state given exactly on a bound is held despite
     /// round-off (`0.6 - 0.4 < 0.2`); the touchdown and free-space conditions are exact, the
-    /// touchdown on [`Section::touchdown_range`] (kept [`EDGE_MARGIN`] off a flat ground's end).
+    /// touchdown on [`Section::touchdown_range`] (kept [`EDGE_MARGIN`] off a flat ground's end),
+    /// the descent [`CORNER_MARGIN`] clear of every higher piece.
     pub fn domain_contains(&self, model: &Model, x: &Apex) -> bool {
         if !x.is_finite() || !self.speed_in.contains_with(x.yd, BOUND_SLACK) {
             return false;
@@ -366,7 +378,7 @@ impl Policy {
         }
         model
             .surface()
-            .arc_is_free(x.y, x.z, x.yd, self.surface_height, g)
+            .arc_clears(x.y, x.z, x.yd, self.surface_height, g, CORNER_MARGIN)
     }
 
     /// Exact test of `x in G_f`.
@@ -390,7 +402,14 @@ impl Policy {
         }
         let surface = model.surface();
         self.stance_shift_is_free(surface, liftoff_y)
-            && surface.arc_is_free(x.y, x.z, -x.yd, self.surface_height, model.gravity())
+            && surface.arc_clears(
+                x.y,
+                x.z,
+                -x.yd,
+                self.surface_height,
+                model.gravity(),
+                CORNER_MARGIN,
+            )
     }
 
     /// The part of `x in G_f` that depends on the goal's speed and height only: `yd*` in the
@@ -420,7 +439,14 @@ impl Policy {
         let surface = model.surface();
         self.liftoff.contains(liftoff_y)
             && self.stance_shift_is_free(surface, liftoff_y)
-            && surface.arc_is_free(x.y, x.z, -x.yd, self.surface_height, model.gravity())
+            && surface.arc_clears(
+                x.y,
+                x.z,
+                -x.yd,
+                self.surface_height,
+                model.gravity(),
+                CORNER_MARGIN,
+            )
     }
 
     /// A signed margin of the velocity part of `G_f` at the liftoff velocity `v' = (yd*, s)`:
@@ -719,7 +745,7 @@ impl Policy {
                 let t_fall = v.y / g;
                 let apex_y = touchdown_y - v.x * t_fall;
                 let apex_z = self.surface_height + v.y * v.y / (2.0 * g);
-                if !window.arc_is_free(apex_y, apex_z, v.x, self.surface_height, g) {
+                if !window.arc_clears(apex_y, apex_z, v.x, self.surface_height, g, CORNER_MARGIN) {
                     return true;
                 }
             }

@@ -394,10 +394,27 @@ impl Terrain {
     ///
     /// Non-finite inputs or a gravity that is not finite and positive give `false`.
     pub fn arc_is_free(&self, y: Real, z: Real, yd: Real, z_end: Real, gravity: Real) -> bool {
+        self.arc_clears(y, z, yd, z_end, gravity, 0.0)
+    }
+
+    /// [`Terrain::arc_is_free`] with room to spare: the half-arc keeps at least `margin` from
+    /// every piece higher than `z_end`, in each coordinate (it stays out of the piece grown by
+    /// `margin` on every side: above its top by `margin`, beside its faces by `margin`).
+    /// `margin = 0` is `arc_is_free`, bit for bit; a positive margin refuses the arcs that graze
+    /// a corner or end at a face, which a rounding error puts on either side.
+    pub fn arc_clears(
+        &self,
+        y: Real,
+        z: Real,
+        yd: Real,
+        z_end: Real,
+        gravity: Real,
+        margin: Real,
+    ) -> bool {
         if let Some(answer) = self.arc_answer_without_pieces(y, z, yd, z_end, gravity) {
             return answer;
         }
-        arc_is_free_over(&self.all, y, z, yd, z_end, gravity)
+        arc_clears_over(&self.all, y, z, yd, z_end, gravity, margin)
     }
 
     /// The answer of [`Terrain::arc_is_free`] that needs no walk over the pieces: `false` for
@@ -525,6 +542,20 @@ impl Window<'_> {
     /// Exactly [`Terrain::arc_is_free`]: over the window's pieces when the arc stays within
     /// `[lo, hi]` (every piece the arc passes over is one of them), over the whole map otherwise.
     pub fn arc_is_free(&self, y: Real, z: Real, yd: Real, z_end: Real, gravity: Real) -> bool {
+        self.arc_clears(y, z, yd, z_end, gravity, 0.0)
+    }
+
+    /// Exactly [`Terrain::arc_clears`], over the window's pieces when the arc, widened by the
+    /// margin, stays within `[lo, hi]`.
+    pub fn arc_clears(
+        &self,
+        y: Real,
+        z: Real,
+        yd: Real,
+        z_end: Real,
+        gravity: Real,
+        margin: Real,
+    ) -> bool {
         if let Some(answer) = self
             .terrain
             .arc_answer_without_pieces(y, z, yd, z_end, gravity)
@@ -534,38 +565,44 @@ impl Window<'_> {
         let t_end = (2.0 * (z - z_end) / gravity).sqrt();
         let y_end = y + yd * t_end;
         let (lo, hi) = if y <= y_end { (y, y_end) } else { (y_end, y) };
-        if self.lo <= lo && hi <= self.hi {
-            arc_is_free_over(self.pieces, y, z, yd, z_end, gravity)
+        if self.lo <= lo - margin && hi + margin <= self.hi {
+            arc_clears_over(self.pieces, y, z, yd, z_end, gravity, margin)
         } else {
-            arc_is_free_over(&self.terrain.all, y, z, yd, z_end, gravity)
+            arc_clears_over(&self.terrain.all, y, z, yd, z_end, gravity, margin)
         }
     }
 }
 
-/// [`Terrain::arc_is_free`] for valid inputs and `yd != 0` over `pieces` (sorted): every piece the
-/// arc passes over must be among them.
+/// [`Terrain::arc_clears`] for valid inputs and `yd != 0` over `pieces` (sorted): every piece
+/// the arc passes over must be among them.
 #[inline]
-fn arc_is_free_over(
+fn arc_clears_over(
     pieces: &[Piece],
     y: Real,
     z: Real,
     yd: Real,
     z_end: Real,
     gravity: Real,
+    margin: Real,
 ) -> bool {
     let t_end = (2.0 * (z - z_end) / gravity).sqrt();
     let y_end = y + yd * t_end;
     let (lo, hi) = if y <= y_end { (y, y_end) } else { (y_end, y) };
-    let first = pieces.partition_point(|p| p.end < lo);
-    for p in pieces[first..].iter().take_while(|p| p.start <= hi) {
+    // Each piece higher than `z_end` grown by the margin on every side (`margin = 0`: the
+    // piece itself, the same comparisons bit for bit).
+    let first = pieces.partition_point(|p| p.end + margin < lo);
+    for p in pieces[first..]
+        .iter()
+        .take_while(|p| p.start - margin <= hi)
+    {
         if p.height <= z_end {
             continue;
         }
-        // Point of the piece (within the span) nearest the end of the arc.
-        let nearest = y_end.clamp(p.start.max(lo), p.end.min(hi));
+        // Point of the grown piece (within the span) nearest the end of the arc.
+        let nearest = y_end.clamp((p.start - margin).max(lo), (p.end + margin).min(hi));
         let t = (nearest - y) / yd;
         let arc_z = z - 0.5 * gravity * t * t;
-        if arc_z < p.height {
+        if arc_z < p.height + margin {
             return false;
         }
     }

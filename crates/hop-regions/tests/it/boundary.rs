@@ -490,3 +490,132 @@ fn boundaries_of_every_fig7_policy_are_sound() {
     }
     assert!(states >= 100 * policies.len(), "too few states: {states}");
 }
+
+/// Boundary points found by bisection per policy and set (`D`, `G_f`).
+const BISECTED_PER_POLICY: usize = 20;
+
+/// The last point that `holds` between `inside` (held) and `outside` (not held), by bisection
+/// of the segment to the last bit: a point of the set's boundary, of whichever condition the
+/// segment leaves it by.
+fn onto_boundary(inside: Apex, outside: Apex, holds: &dyn Fn(&Apex) -> bool) -> Apex {
+    let (mut held, mut not_held) = (inside, outside);
+    for _ in 0..200 {
+        let mid = Apex::new(
+            0.5 * (held.y + not_held.y),
+            0.5 * (held.z + not_held.z),
+            0.5 * (held.yd + not_held.yd),
+        );
+        if mid == held || mid == not_held {
+            break;
+        }
+        if holds(&mid) {
+            held = mid;
+        } else {
+            not_held = mid;
+        }
+    }
+    held
+}
+
+/// A point of `b` grown by 5 % of its width on each side, uniform.
+fn around(b: &hop_regions::Aabb, rng: &mut impl rand::Rng) -> Apex {
+    let mut pick = |i: Interval| {
+        let w = i.width().max(1e-6);
+        i.lo - 0.05 * w + rng.random::<f64>() * 1.1 * w
+    };
+    Apex::new(pick(b.y), pick(b.z), pick(b.yd))
+}
+
+/// Where the first test's closed-form states cannot go: the boundaries that the terrain makes.
+/// From states and goals bisected onto the boundaries of `D` and `G_f` (between a sampled
+/// interior point and a point of the box around the set outside it), one hop is simulated from a
+/// boundary state to an interior goal, from an interior state to a boundary goal and between two
+/// boundary points. Found: descents and ascents grazing the top corner of a higher piece, exact
+/// free space, that the simulator's round-off passed below the corner (hitting the face, or
+/// landing on the higher piece instead of the section): 2.6-4 % of such points on the paper's
+/// maps before the free-space tests kept `CORNER_MARGIN` above the pieces they cross.
+#[test]
+fn bisected_boundaries_of_every_fig7_policy_are_sound() {
+    use rand::SeedableRng;
+    let started = Instant::now();
+    let terrain = hop_fixtures::paper_terrain();
+    let model = Model::new(hop_dynamics::Params::default(), &terrain);
+    let generated: Generated = generate(&model, &GenerationParams::default()).unwrap();
+    let policies = &generated.policies;
+    let check = |p: &Policy| -> (usize, Vec<String>) {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0xB15E_C7ED ^ p.id() as u64);
+        let (Some(domain_box), Some(goal_box)) = (p.domain_box(), p.goal_box()) else {
+            return (0, Vec::new());
+        };
+        let in_domain = |x: &Apex| p.domain_contains(&model, x);
+        let in_goal = |x: &Apex| p.goal_contains(&model, x);
+        let outside = |b: &hop_regions::Aabb, holds: &dyn Fn(&Apex) -> bool, rng: &mut _| loop {
+            let x = around(b, rng);
+            if !holds(&x) {
+                break x;
+            }
+        };
+        let mut hops = 0;
+        let mut violations = Vec::new();
+        for _ in 0..BISECTED_PER_POLICY {
+            let (Some(state), Some(goal)) = (
+                p.sample_domain(&model, &mut rng, 1_000_000),
+                p.sample_goal(&model, &mut rng, 200_000),
+            ) else {
+                break;
+            };
+            let edge_state = onto_boundary(
+                state,
+                outside(&domain_box, &in_domain, &mut rng),
+                &in_domain,
+            );
+            let edge_goal = onto_boundary(goal, outside(&goal_box, &in_goal, &mut rng), &in_goal);
+            for (x, g) in [
+                (edge_state, goal),
+                (state, edge_goal),
+                (edge_state, edge_goal),
+            ] {
+                hops += 1;
+                if let Err(why) = one_hop(&terrain, &model, p, x, Some(g)) {
+                    violations.push(format!("{}: from {x:?} to {g:?}: {why}", p.name()));
+                }
+            }
+        }
+        (hops, violations)
+    };
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let results: Vec<(usize, Vec<String>)> = std::thread::scope(|s| {
+        let workers: Vec<_> = (0..2)
+            .map(|_| {
+                s.spawn(|| {
+                    let mut out = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(p) = policies.get(i) else { break out };
+                        out.push(check(p));
+                    }
+                })
+            })
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().unwrap())
+            .collect()
+    });
+    let hops: usize = results.iter().map(|(n, _)| n).sum();
+    let violations: Vec<&String> = results.iter().flat_map(|(_, v)| v).collect();
+    println!(
+        "bisected boundaries on fig7: {} policies, {hops} one-hop simulations from and to \
+         boundary points, {} violations; {:.1} s",
+        policies.len(),
+        violations.len(),
+        started.elapsed().as_secs_f64()
+    );
+    assert!(hops >= 40 * policies.len(), "too few hops: {hops}");
+    assert!(
+        violations.is_empty(),
+        "{} violations, first ones: {:#?}",
+        violations.len(),
+        &violations[..violations.len().min(8)]
+    );
+}

@@ -380,3 +380,71 @@ fn a_window_answers_arcs_as_the_terrain() {
     }
     assert!(inside > 1000, "{inside} arcs inside their windows");
 }
+
+#[test]
+fn a_margin_of_zero_is_arc_is_free_and_windows_agree_at_every_margin() {
+    let mut rng = crate::common::Rng::new(43);
+    let (mut refused_by_margin, mut cases) = (0, 0);
+    for _ in 0..40 {
+        let t = crate::common::random_terrain(&mut rng);
+        let (lo_map, hi_map) = t.extent();
+        for _ in 0..20 {
+            let a = rng.range(lo_map - 1.0, hi_map + 1.0);
+            let b = a + rng.range(0.0, 3.0);
+            let window = t.window(a, b);
+            for _ in 0..50 {
+                let y = rng.range(a - 0.5, b + 0.5);
+                let z_end = rng.range(-1.0, 2.0);
+                let z = z_end + rng.range(0.0, 2.0);
+                let yd = if rng.chance(0.05) {
+                    0.0
+                } else {
+                    rng.range(-3.0, 3.0)
+                };
+                let free = t.arc_is_free(y, z, yd, z_end, G);
+                assert_eq!(t.arc_clears(y, z, yd, z_end, G, 0.0), free);
+                let mut previous = free;
+                for margin in [1e-9, 1e-3, 0.1] {
+                    let clears = t.arc_clears(y, z, yd, z_end, G, margin);
+                    assert_eq!(
+                        window.arc_clears(y, z, yd, z_end, G, margin),
+                        clears,
+                        "{y} {z} {yd} {z_end} {margin}"
+                    );
+                    // A wider margin refuses more arcs, never fewer.
+                    assert!(!clears || previous, "{y} {z} {yd} {z_end} {margin}");
+                    refused_by_margin += usize::from(previous && !clears);
+                    previous = clears;
+                    cases += 1;
+                }
+            }
+        }
+    }
+    assert!(refused_by_margin > 100, "{refused_by_margin} of {cases}");
+}
+
+#[test]
+fn a_margin_refuses_arcs_that_graze_a_corner_or_end_at_a_face() {
+    let t = showcase();
+    // Over the thin wall [6, 6.05] at 1.5, descending to the right: lowest over it at its
+    // right corner, `delta` above it.
+    let (yd, y0) = (2.0, 5.95);
+    let over_corner = |delta: Real| 1.5 + delta + G * (6.05 - y0) * (6.05 - y0) / (2.0 * yd * yd);
+    for (delta, free, clears) in [
+        (1e-12, true, false),
+        (1e-6, true, true),
+        (-1e-12, false, false),
+    ] {
+        let z0 = over_corner(delta);
+        assert_eq!(t.arc_is_free(y0, z0, yd, 0.2, G), free, "{delta}");
+        assert_eq!(t.arc_clears(y0, z0, yd, 0.2, G, 1e-9), clears, "{delta}");
+    }
+    // A descent onto [0, 2] at 0 that ends `gap` before the face of [2, 4] at 0.5.
+    let (yd, z0) = (1.0, 0.5);
+    let fall = yd * (2.0 * z0 / G).sqrt();
+    for (gap, clears) in [(1e-12, false), (1e-6, true)] {
+        let y0 = 2.0 - gap - fall;
+        assert!(t.arc_is_free(y0, z0, yd, 0.0, G), "{gap}");
+        assert_eq!(t.arc_clears(y0, z0, yd, 0.0, G, 1e-9), clears, "{gap}");
+    }
+}
