@@ -310,8 +310,9 @@ pub fn repair(
                 .iter()
                 .any(|(span, high)| span.lo <= r.hi && span.hi >= r.lo && *high > section.height);
             // A flat-ground end that moved onto or off the section's end moves the touchdown
-            // range (`Section::touchdown_range`, the edge margin), so the domain and the
-            // liftoff range change: regenerate it, edges in and out.
+            // range (`Section::touchdown_range`, the edge margin), so the domain changes:
+            // regenerate it and search its incoming edges (its goal side, over the span, may
+            // come out as before).
             !touched && p.section().touchdown_range() == section.touchdown_range()
         });
         match kept {
@@ -326,10 +327,9 @@ pub fn repair(
                 // read, of the source, the goal side of the policy and, of the target, the
                 // domain side (`same_source`, `same_target`); a side that came out bit for bit
                 // as before keeps its edges but where the terrain the pair's search reads
-                // changed (below). The old edges were searched with the old touchdown and
-                // liftoff ranges: the range must be the same.
+                // changed (below). The old edges into it were searched with the old touchdown
+                // range: its domain side counts as the same only if that range is.
                 previous: old_policy
-                    .filter(|(_, _, p)| p.section().touchdown_range() == section.touchdown_range())
                     .map(|(old_id, s, p)| (old_id, s, Box::new(p.renumbered(new_id, *section)))),
             },
         }
@@ -364,7 +364,11 @@ pub fn repair(
             Slot::Fresh { policy, previous } => {
                 regenerated.push(new_id);
                 if let Some((old_id, old_section, p)) = previous {
-                    let (source, target) = (same_source(&p, &policy), same_target(&p, &policy));
+                    let (source, target) = (
+                        same_source(&p, &policy),
+                        same_target(&p, &policy)
+                            && old_section.touchdown_range() == section.touchdown_range(),
+                    );
                     if source || target {
                         old_to_new[old_id] = Some(new_id);
                         if source && target {

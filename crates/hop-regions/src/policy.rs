@@ -18,11 +18,14 @@
 //! k >= k_lo  for all v in S  <=>  max_{v in S} |v - c_lo v'| <= r_lo |v'|
 //!            c = (k_b - 1) / (2 k_b),  r = sqrt(c^2 + 1 / k_b)
 //! theta in [th_lo, th_hi]    <=>  th_lo <= atan2(vy - yd*, s + w) <= th_hi  for all (vy, w) in S
-//! dy in [dy_lo, dy_hi]       <=>  y_lo in [b' + dy_lo, a' + dy_hi]
+//! dy in [dy_lo, dy_hi]       <=   y_lo in [b + dy_lo, a + dy_hi]
 //! ```
-//! These are exact when the descent check of `D` removes no touchdown velocity from `S`
-//! ([`Policy::goal_is_exact`]); otherwise `S` is a superset of the true one and `G_f` is a subset
-//! of the true feasible goal set: still sound, slightly conservative.
+//! The liftoff range is taken over the span `[a, b]`, not over `[a', b']`: up to `EDGE_MARGIN`
+//! narrower than exact at an end where the flat ground ends (sound), and then the goal side does
+//! not depend on where the neighbouring ground lies. Otherwise these are exact when the descent
+//! check of `D` removes no touchdown velocity from `S` ([`Policy::goal_is_exact`]); when it does,
+//! `S` is a superset of the true one and `G_f` a subset of the true feasible goal set: still
+//! sound, slightly conservative.
 
 use hop_dynamics::map::{liftoff_position, liftoff_velocity};
 use hop_dynamics::{Apex, Control, ControlBounds, Interval, Params, Real, Vector2, deadbeat};
@@ -163,8 +166,8 @@ pub struct Policy {
     /// Virtual surface height `z_v = z_g + l0`.
     surface_height: Real,
     touchdowns: TouchdownSet,
-    /// Allowed liftoff positions `[b' + dy_lo, a' + dy_hi]` over the touchdown range `[a', b']`
-    /// (may be empty: `lo > hi`); see [`liftoff_range_of`].
+    /// Allowed liftoff positions `[b + dy_lo, a + dy_hi]` over the span `[a, b]` (may be empty:
+    /// `lo > hi`); see [`liftoff_range_of`].
     liftoff: Interval,
     goal_exact: bool,
     domain_box: Option<Aabb>,
@@ -254,9 +257,9 @@ impl Policy {
     /// The same policy under a new id and section numbering, after the map around it changed
     /// without touching what its sets read: `section` must have the same span and height (its
     /// flat ground may differ: only the touchdown range of `D` ([`Section::touchdown_range`], read
-    /// afresh by [`Policy::domain_contains`], [`Policy::domain_depth`]), the liftoff range
-    /// (recomputed here) and [`Policy::safety_depth`] read it; the domain and goal boxes are
-    /// computed over the span, which holds every touchdown range).
+    /// afresh by [`Policy::domain_contains`], [`Policy::domain_depth`]) and
+    /// [`Policy::safety_depth`] read it; the liftoff range and the domain and goal boxes are
+    /// computed over the span).
     pub fn renumbered(&self, id: usize, section: Section) -> Policy {
         debug_assert!(
             section.start == self.section.start
@@ -267,7 +270,6 @@ impl Policy {
             id,
             name: format!("s{}.{}.e{}", section.index, self.kind.name(), self.level),
             section,
-            liftoff: liftoff_range_of(&section, &self.controls),
             ..self.clone()
         }
     }
@@ -327,8 +329,8 @@ impl Policy {
     pub fn surface_height(&self) -> Real {
         self.surface_height
     }
-    /// Allowed liftoff positions `[b' + dy_lo, a' + dy_hi]` over the touchdown range `[a', b']`;
-    /// `None` when empty.
+    /// Allowed liftoff positions `[b + dy_lo, a + dy_hi]`, reached with a shift in `U` from every
+    /// touchdown point of the span `[a, b]` (so from every one of `D`); `None` when empty.
     #[inline]
     pub fn liftoff_range(&self) -> Option<Interval> {
         (self.liftoff.lo <= self.liftoff.hi).then_some(self.liftoff)
@@ -555,12 +557,9 @@ impl Policy {
         true
     }
 
-    /// `[b + dy_lo, a + dy_hi]` over the whole span: holds [`Policy::liftoff_range`].
+    /// `[b + dy_lo, a + dy_hi]` over the whole span: [`Policy::liftoff_range`], even empty.
     fn span_liftoff(&self) -> Interval {
-        Interval::new(
-            self.section.end + self.controls.dy.lo,
-            self.section.start + self.controls.dy.hi,
-        )
+        liftoff_range_of(&self.section, &self.controls)
     }
 
     /// The deadbeat control from `x` to `goal` over this policy's surface.
@@ -754,11 +753,13 @@ impl Policy {
     }
 }
 
-/// The liftoff points reached with a stance shift `dy` in `U` from every touchdown point of `D`:
-/// `[b' + dy_lo, a' + dy_hi]` over `[a', b']` = [`Section::touchdown_range`].
+/// The liftoff points reached with a stance shift `dy` in `U` from every touchdown point of the
+/// section's span `[a, b]`: `[b + dy_lo, a + dy_hi]`. Over the touchdown range `[a', b']`
+/// ([`Section::touchdown_range`]) it would be up to `EDGE_MARGIN` longer where the flat ground
+/// ends; over the span it does not depend on the flat ground, so a map change beside the section
+/// leaves its goal side (and its outgoing edges) as they were.
 fn liftoff_range_of(section: &Section, controls: &ControlBounds) -> Interval {
-    let touchdown = section.touchdown_range();
-    Interval::new(touchdown.hi + controls.dy.lo, touchdown.lo + controls.dy.hi)
+    Interval::new(section.end + controls.dy.lo, section.start + controls.dy.hi)
 }
 
 /// Centre factor and radius factor of the disc for the gain bound `k_b`:
