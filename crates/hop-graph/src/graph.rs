@@ -149,6 +149,69 @@ impl PreparesGraph {
         g
     }
 
+    /// The graph of two edge lists, each sorted by `(from, to)`, with no pair in both (the kept
+    /// and the searched edges of a repair): merged in place from the back into `first`'s
+    /// allocation, the incoming-edge index filled in the same pass. The same graph as
+    /// [`PreparesGraph::from_edges`] of their concatenation.
+    pub fn from_sorted_runs(
+        policy_count: usize,
+        mut first: Vec<Edge>,
+        second: Vec<Edge>,
+        stats: GraphStats,
+    ) -> Self {
+        let key = |e: &Edge| (e.from, e.to);
+        debug_assert!(first.is_sorted_by_key(key) && second.is_sorted_by_key(key));
+        let mut incoming_start = vec![0usize; policy_count + 1];
+        for e in first.iter().chain(&second).filter(|e| e.to < policy_count) {
+            incoming_start[e.to + 1] += 1;
+        }
+        for j in 1..incoming_start.len() {
+            incoming_start[j] += incoming_start[j - 1];
+        }
+        // Filled from the back with falling slots: each target's list ends up rising.
+        let mut next = incoming_start[1..].to_vec();
+        let mut incoming = vec![0usize; incoming_start[policy_count]];
+        let mut place = |slot: usize, e: &Edge| {
+            if e.to < policy_count {
+                next[e.to] -= 1;
+                incoming[next[e.to]] = slot;
+            }
+        };
+        let k = first.len();
+        if let Some(&filler) = second.first() {
+            first.resize(k + second.len(), filler);
+        }
+        // `first[..i]` and `second[..j]` are still to place, the slots above `i + j` are placed.
+        let (mut i, mut j) = (k, second.len());
+        while j > 0 {
+            let slot = i + j - 1;
+            if i > 0 && key(&first[i - 1]) > key(&second[j - 1]) {
+                first[slot] = first[i - 1];
+                i -= 1;
+            } else {
+                first[slot] = second[j - 1];
+                j -= 1;
+            }
+            place(slot, &first[slot]);
+        }
+        // The rest of `first` is in place already.
+        for slot in (0..i).rev() {
+            place(slot, &first[slot]);
+        }
+        debug_assert!(first.windows(2).all(|w| key(&w[0]) < key(&w[1])));
+        let stats = GraphStats {
+            edges: first.len(),
+            ..stats
+        };
+        Self {
+            policy_count,
+            edges: first,
+            incoming,
+            incoming_start,
+            stats,
+        }
+    }
+
     /// Builds the graph from explicit edges (any order), for tests and tools.
     pub fn from_edges(policy_count: usize, mut edges: Vec<Edge>, stats: GraphStats) -> Self {
         if !edges.is_sorted_by_key(|e| (e.from, e.to)) {

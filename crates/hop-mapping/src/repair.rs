@@ -412,7 +412,7 @@ pub fn repair(
         let (found, searched) = (graph.edges().len(), graph.stats().searched);
         (graph, 0, found, searched)
     } else {
-        let (edges, kept, found, searched) = splice(
+        let (graph, kept, found, searched) = splice(
             old,
             &model,
             &policies,
@@ -423,16 +423,7 @@ pub fn repair(
             options,
             &mut marks,
         );
-        let stats = GraphStats {
-            pairs: n * n,
-            ..GraphStats::default()
-        };
-        (
-            PreparesGraph::from_edges(n, edges, stats),
-            kept,
-            found,
-            searched,
-        )
+        (graph, kept, found, searched)
     };
     let search_time = search_started.elapsed();
     let repaired = Network {
@@ -460,9 +451,10 @@ pub fn repair(
     Ok((repaired, stats))
 }
 
-/// The repaired edges when most sources keep their goal side: the old edges that stand (see the
-/// module docs), and the searches of the other pairs. Returns the edges, how many were kept, how
-/// many found, and the pairs searched.
+/// The repaired graph when most sources keep their goal side: the old edges that stand (see the
+/// module docs), and the searches of the other pairs, merged and indexed in one pass
+/// ([`PreparesGraph::from_sorted_runs`]). Returns the graph, how many edges were kept, how many
+/// found, and the pairs searched.
 #[allow(clippy::too_many_arguments)]
 fn splice(
     old: &Network,
@@ -474,7 +466,7 @@ fn splice(
     changed: &[(Interval, Real)],
     options: &GraphOptions,
     marks: &mut MarkCache,
-) -> (Vec<Edge>, usize, usize, usize) {
+) -> (PreparesGraph, usize, usize, usize) {
     let n = policies.len();
     // Between a source with its old goal side and a target with its old domain side the edge
     // depends on the terrain only through the searched flights (`source_reads` and the target's
@@ -599,7 +591,13 @@ fn splice(
     #[cfg(not(feature = "parallel"))]
     let (kept, (fresh_edges, stats)) = (kept_edges(), search());
     let (edges_kept, found) = (kept.len(), fresh_edges.len());
-    (merged(kept, fresh_edges), edges_kept, found, stats.searched)
+    let graph_stats = GraphStats {
+        pairs: n * n,
+        ..GraphStats::default()
+    };
+    // The kept edges keep their order (new ids follow the sections, as the old ones did).
+    let graph = PreparesGraph::from_sorted_runs(n, kept, fresh_edges, graph_stats);
+    (graph, edges_kept, found, stats.searched)
 }
 
 /// The searches a source with its old goal side needs.
@@ -608,31 +606,6 @@ enum Pairs {
     Into,
     /// Towards these targets (touched pairs besides), on its own.
     Alone(Vec<usize>),
-}
-
-/// The edges of two lists sorted by `(from, to)`, in one list sorted so (the kept edges keep
-/// their order: new ids follow the sections, as the old ones did), merged in place from the
-/// back into `kept`'s allocation.
-fn merged(mut kept: Vec<Edge>, found: Vec<Edge>) -> Vec<Edge> {
-    let key = |e: &Edge| (e.from, e.to);
-    let k = kept.len();
-    let Some(&filler) = found.first() else {
-        return kept;
-    };
-    kept.resize(k + found.len(), filler);
-    // `kept[..i]` and `found[..j]` are still to place, the slots above `i + j` are placed.
-    let (mut i, mut j) = (k, found.len());
-    while j > 0 {
-        let slot = i + j - 1;
-        if i > 0 && key(&kept[i - 1]) > key(&found[j - 1]) {
-            kept[slot] = kept[i - 1];
-            i -= 1;
-        } else {
-            kept[slot] = found[j - 1];
-            j -= 1;
-        }
-    }
-    kept
 }
 
 #[cfg(test)]

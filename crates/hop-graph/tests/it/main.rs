@@ -310,6 +310,37 @@ fn from_edges_sorts_and_indexes() {
     assert_eq!(rebuilt, w.graph);
 }
 
+#[test]
+fn two_sorted_runs_make_the_graph_of_their_union() {
+    let w = small();
+    let stats = GraphStats {
+        edges: 0,
+        ..w.graph.stats()
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    for share in [0.0, 0.01, 0.3, 0.7, 1.0] {
+        // Split the graph's edges at random into two sorted runs.
+        let (mut first, mut second) = (Vec::new(), Vec::new());
+        for e in w.graph.edges() {
+            if rng.random::<f64>() < share {
+                first.push(*e);
+            } else {
+                second.push(*e);
+            }
+        }
+        let merged = PreparesGraph::from_sorted_runs(w.policies.len(), first, second, stats);
+        assert_eq!(merged, w.graph, "share {share}");
+        for j in 0..w.policies.len() {
+            assert!(
+                merged
+                    .preparing(j)
+                    .map(bits)
+                    .eq(w.graph.preparing(j).map(bits))
+            );
+        }
+    }
+}
+
 /// The fast search splits the goal test into its velocity part (remembered per node) and the
 /// rest: `goal_contains == goal_velocity_contains && goal_position_contains` at states sampled
 /// around every goal box, members and non-members both found.
