@@ -49,7 +49,8 @@ use hop_graph::{
     edges_between_groups,
 };
 use hop_regions::{
-    CLEARANCE_SCALE, Generated, GenerationParams, Kind, Model, Policy, Section, sections,
+    CLEARANCE_SCALE, DescentChecks, Generated, GenerationParams, Kind, Model, Policy, Section,
+    sections,
 };
 use hop_terrain::Terrain;
 
@@ -287,7 +288,7 @@ pub fn repair(
                 .map(move |(offset, (kind, level))| (section, old_section, offset, kind, level))
         })
         .collect();
-    let classify = |new_id: usize| {
+    let classify = |new_id: usize, checks: &mut DescentChecks| {
         let (section, old_section, offset, kind, level) = slots[new_id];
         let old_policy = old_section.and_then(|s| {
             let old_id = s.index * per_section + offset;
@@ -322,7 +323,8 @@ pub fn repair(
                 policy: p.renumbered(new_id, *section),
             },
             None => Slot::Fresh {
-                policy: params.policy(&model, envelope, new_id, *section, kind, level),
+                policy: params
+                    .policy_sharing(&model, envelope, new_id, *section, kind, level, checks),
                 // The old policy as it would be on this section: the searches of its edges
                 // read, of the source, the goal side of the policy and, of the target, the
                 // domain side (`same_source`, `same_target`); a side that came out bit for bit
@@ -334,13 +336,26 @@ pub fn repair(
             },
         }
     };
+    // Per section, the slots in order, sharing the descent checks of its kinds.
+    let of_section = |s: usize| -> Vec<Slot<'_>> {
+        let mut checks = DescentChecks::default();
+        (s * per_section..((s + 1) * per_section).min(slots.len()))
+            .map(|new_id| classify(new_id, &mut checks))
+            .collect()
+    };
+    let section_count = slots.len().div_ceil(per_section.max(1));
     #[cfg(feature = "parallel")]
     let classified: Vec<Slot<'_>> = {
         use rayon::prelude::*;
-        (0..slots.len()).into_par_iter().map(classify).collect()
+        let chunks: Vec<Vec<Slot<'_>>> = (0..section_count)
+            .into_par_iter()
+            .with_max_len(1)
+            .map(of_section)
+            .collect();
+        chunks.into_iter().flatten().collect()
     };
     #[cfg(not(feature = "parallel"))]
-    let classified: Vec<Slot<'_>> = (0..slots.len()).map(classify).collect();
+    let classified: Vec<Slot<'_>> = (0..section_count).flat_map(of_section).collect();
     let mut policies = Vec::with_capacity(classified.len());
     // Old id -> new id of kept policies; the new ids whose incoming or all edges are redone.
     let mut old_to_new: Vec<Option<usize>> = vec![None; old.generated.policies.len()];

@@ -9,7 +9,7 @@ use hop_dynamics::{ControlBounds, Interval, Real};
 use hop_terrain::Surface;
 
 use crate::params::{GenerationParams, Kind, ShiftSign};
-use crate::policy::{Envelope, Model, Policy, PolicySpec, Section};
+use crate::policy::{DescentChecks, Envelope, Model, Policy, PolicySpec, Section};
 use crate::{Error, Result};
 
 /// The largest number of policies [`generate`] makes (a guard against a tiny section length).
@@ -196,15 +196,35 @@ impl GenerationParams {
         kind: Kind,
         level: usize,
     ) -> Policy {
+        let mut checks = DescentChecks::default();
+        self.policy_sharing(model, envelope, id, section, kind, level, &mut checks)
+    }
+
+    /// [`GenerationParams::policy`], sharing the descent checks of the policies of `model` made
+    /// before ([`DescentChecks`]: the kinds of a section that enter the same way make the same
+    /// one). The same policy, bit for bit.
+    #[allow(clippy::too_many_arguments)]
+    pub fn policy_sharing(
+        &self,
+        model: &Model,
+        envelope: Envelope,
+        id: usize,
+        section: Section,
+        kind: Kind,
+        level: usize,
+        checks: &mut DescentChecks,
+    ) -> Policy {
         let either = self.shift_sign == ShiftSign::Either;
-        let policy = Policy::new(
+        let policy = Policy::new_sharing(
             model,
             self.policy_spec(envelope, id, section, kind, level, either),
+            checks,
         );
         if self.may_widen(kind) && policy.goal_box().is_none() {
-            let widened = Policy::new(
+            let widened = Policy::new_sharing(
                 model,
                 self.policy_spec(envelope, id, section, kind, level, true),
+                checks,
             );
             if widened.goal_box().is_some() {
                 return widened;
@@ -303,10 +323,19 @@ pub fn generate(model: &Model, params: &GenerationParams) -> Result<Generated> {
     let per_section = Kind::ALL.len() * levels;
     let of_section = |(index, section): (usize, &Section)| -> Vec<Policy> {
         let mut out = Vec::with_capacity(per_section);
+        let mut checks = DescentChecks::default();
         for kind in Kind::ALL {
             for level in 0..levels {
                 let id = index * per_section + out.len();
-                out.push(params.policy(model, envelope, id, *section, kind, level));
+                out.push(params.policy_sharing(
+                    model,
+                    envelope,
+                    id,
+                    *section,
+                    kind,
+                    level,
+                    &mut checks,
+                ));
             }
         }
         out

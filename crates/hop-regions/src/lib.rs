@@ -37,7 +37,7 @@ pub use error::{Error, Result};
 pub use generate::{Generated, MAX_POLICIES, Skipped, generate, policies_checksum, sections};
 pub use params::{GenerationParams, Kind, ShiftSign};
 pub use policy::{
-    BOUND_SLACK, CORNER_MARGIN, EDGE_MARGIN, Envelope, Model, Policy, PolicySpec, Section,
-    model_step,
+    BOUND_SLACK, CORNER_MARGIN, DescentChecks, EDGE_MARGIN, Envelope, Model, Policy, PolicySpec,
+    Section, model_step,
 };
 pub use touchdown_set::TouchdownSet;

@@ -208,9 +208,45 @@ pub struct Envelope {
     pub energy: Interval,
 }
 
+/// The descent checks made for the policies of one model ([`Policy::goal_is_exact`]), to share
+/// among the policies with the same domain side: the kinds of a section that enter the same
+/// way differ only in their goal side, and the check reads the domain side only (the touchdown
+/// velocities, the section and its virtual surface).
+#[derive(Debug, Clone, Default)]
+pub struct DescentChecks(Vec<([u64; 8], bool)>);
+
+impl DescentChecks {
+    /// What the descent check of `spec`'s domain side says on `model`, made once per domain side.
+    fn cuts(&mut self, policy: &Policy, model: &Model) -> bool {
+        let bits = |x: Real| x.to_bits();
+        let key = [
+            bits(policy.speed_in.lo),
+            bits(policy.speed_in.hi),
+            bits(policy.min_height),
+            bits(policy.energy.lo),
+            bits(policy.energy.hi),
+            bits(policy.section.start),
+            bits(policy.section.end),
+            bits(policy.surface_height),
+        ];
+        if let Some(&(_, cuts)) = self.0.iter().find(|(k, _)| *k == key) {
+            return cuts;
+        }
+        let cuts = policy.descent_cuts_touchdowns(model);
+        self.0.push((key, cuts));
+        cuts
+    }
+}
+
 impl Policy {
     /// Builds the policy and precomputes its sets over the model.
     pub fn new(model: &Model, spec: PolicySpec) -> Self {
+        Self::new_sharing(model, spec, &mut DescentChecks::default())
+    }
+
+    /// [`Policy::new`], with the descent checks made so far for other policies of the same
+    /// `model` (kept small: one section's). The same policy, bit for bit.
+    pub fn new_sharing(model: &Model, spec: PolicySpec, checks: &mut DescentChecks) -> Self {
         let g = model.gravity();
         let z_v = model.params().virtual_height(spec.section.height);
         let r = |h: Real| (2.0 * g * h.max(0.0)).sqrt();
@@ -250,7 +286,7 @@ impl Policy {
         policy.goal_box = policy
             .compute_goal_box(g)
             .filter(|_| policy.some_stance_shift_is_free(model));
-        policy.goal_exact = !policy.descent_cuts_touchdowns(model);
+        policy.goal_exact = !checks.cuts(&policy, model);
         policy
     }
 
