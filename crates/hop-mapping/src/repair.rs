@@ -529,22 +529,23 @@ fn splice(
         .collect();
     let touched = |i: usize, j: usize| may_touch[i] && touched(i, j);
     // The old edges that stand, copied while the searches run.
+    // Room for the searched edges too (merged into this allocation): a repair finds about as
+    // many as it drops; beyond half the old count the merge grows it once.
     let kept_edges = || -> Vec<Edge> {
-        old.graph
-            .edges()
-            .iter()
-            .filter_map(|e| {
-                let (from, to) = (
-                    old_to_new.get(e.from)?.as_ref()?,
-                    old_to_new.get(e.to)?.as_ref()?,
-                );
-                (!redo_out[*from] && !redo_in[*to] && !touched(*from, *to)).then_some(Edge {
-                    from: *from,
-                    to: *to,
-                    ..*e
-                })
+        let old_edges = old.graph.edges();
+        let mut kept = Vec::with_capacity(old_edges.len() + old_edges.len() / 2);
+        kept.extend(old_edges.iter().filter_map(|e| {
+            let (from, to) = (
+                old_to_new.get(e.from)?.as_ref()?,
+                old_to_new.get(e.to)?.as_ref()?,
+            );
+            (!redo_out[*from] && !redo_in[*to] && !touched(*from, *to)).then_some(Edge {
+                from: *from,
+                to: *to,
+                ..*e
             })
-            .collect()
+        }));
+        kept
     };
     // The pairs to search. From a policy with new regions: every target. From the others: every
     // target whose incoming edges are redone, in one search over the sources whose goal box can

@@ -302,12 +302,13 @@ impl Policy {
                 && section.end == self.section.end
                 && section.height == self.section.height
         );
-        Policy {
-            id,
-            name: format!("s{}.{}.e{}", section.index, self.kind.name(), self.level),
-            section,
-            ..self.clone()
+        let mut policy = self.clone();
+        if section.index != self.section.index {
+            policy.name = format!("s{}.{}.e{}", section.index, self.kind.name(), self.level);
         }
+        policy.id = id;
+        policy.section = section;
+        policy
     }
 
     /// Dense id (index in the policy table).
