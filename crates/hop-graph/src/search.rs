@@ -974,53 +974,46 @@ pub(crate) fn witness_with(
     if options.refine == 0 || cell.is_none_or(|b| b <= found.depth + DEPTH_TOLERANCE) {
         return Some(found);
     }
-    // The travel time of each refinement row, computed once (the candidates of a column share it).
+    // The refinement's candidates, the reference's (`refinement`) in its order: columns of one
+    // yd*, rows of one z*. Up to `REFINE_ROWS` rows, each row's z* and travel time are computed
+    // once (the candidates of a column share them) and a column whose bound promises nothing
+    // deeper is skipped whole (the bound over a range is at least the bound at each point).
     let m = options.refine;
-    let mut row_times = [0.0; REFINE_ROWS];
-    let row_times: &[Real] = if m <= REFINE_ROWS {
-        for (c, t) in row_times.iter_mut().enumerate().take(m) {
-            *t = bounds.travel_time(refinement_z(&found, d_z, m, c));
+    let tabulated = m <= REFINE_ROWS;
+    let (mut row_z, mut row_times) = ([0.0; REFINE_ROWS], [0.0; REFINE_ROWS]);
+    if tabulated {
+        for c in 0..m {
+            row_z[c] = refinement_z(&found, d_z, m, c);
+            row_times[c] = bounds.travel_time(row_z[c]);
         }
-        &row_times[..m]
-    } else {
-        &[]
-    };
+    }
     let promising = |bound: Option<Real>| bound.filter(|&b| b > found.depth + DEPTH_TOLERANCE);
     let candidates = &mut scratch.candidates;
     candidates.clear();
-    let mut column = usize::MAX;
-    let mut column_alive = true;
-    for (index, (yd, z)) in refinement(grid, &found, options).enumerate() {
-        let row = index % m.max(1);
-        // A column (one yd*, every row) whose bound promises nothing deeper holds no candidate
-        // (the bound over a range is at least the bound at each of its points).
-        if let (Some(&t_first), Some(&t_last)) = (row_times.first(), row_times.last()) {
-            if index / m.max(1) != column {
-                column = index / m.max(1);
-                work.bounded += 1;
-                let z_range = Interval::new(
-                    refinement_z(&found, d_z, m, 0),
-                    refinement_z(&found, d_z, m, m - 1),
-                );
-                column_alive = promising(bounds.depth_bound_with(
-                    Interval::new(yd, yd),
-                    z_range,
-                    (t_first, t_last),
-                ))
-                .is_some();
-            }
-            if !column_alive {
+    for a in 0..m {
+        let yd = refinement_yd(&found, d_yd, m, a);
+        if tabulated {
+            work.bounded += 1;
+            let column = bounds.depth_bound_with(
+                Interval::new(yd, yd),
+                Interval::new(row_z[0], row_z[m - 1]),
+                (row_times[0], row_times[m - 1]),
+            );
+            if promising(column).is_none() {
                 continue;
             }
         }
-        work.bounded += 1;
-        let t = match row_times.get(row) {
-            Some(&t) => t,
-            None => bounds.travel_time(z),
-        };
-        let bound = bounds.depth_bound_point(yd, z, t);
-        if let Some(bound) = promising(bound) {
-            candidates.push((bound, index, yd, z));
+        for c in 0..m {
+            let (z, t) = if tabulated {
+                (row_z[c], row_times[c])
+            } else {
+                let z = refinement_z(&found, d_z, m, c);
+                (z, bounds.travel_time(z))
+            };
+            work.bounded += 1;
+            if let Some(bound) = promising(bounds.depth_bound_point(yd, z, t)) {
+                candidates.push((bound, a * m + c, yd, z));
+            }
         }
     }
     candidates.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
@@ -1080,16 +1073,21 @@ fn refinement(
 ) -> impl Iterator<Item = (Real, Real)> {
     let m = options.refine;
     let (d_yd, d_z) = grid.cell();
-    let yd0 = found.state.yd;
     let found = *found;
     (0..m).flat_map(move |a| {
-        let yd = yd0 + d_yd * ((a as Real + 0.5) / m as Real - 0.5);
+        let yd = refinement_yd(&found, d_yd, m, a);
         (0..m).map(move |c| (yd, refinement_z(&found, d_z, m, c)))
     })
 }
 
 /// The most refinement rows whose travel times the fast search tabulates on the stack.
 const REFINE_ROWS: usize = 16;
+
+/// `yd*` of refinement column `a` of `m` around `found` (grid spacing `d_yd`).
+#[inline]
+fn refinement_yd(found: &Witness, d_yd: Real, m: usize, a: usize) -> Real {
+    found.state.yd + d_yd * ((a as Real + 0.5) / m as Real - 0.5)
+}
 
 /// `z*` of refinement row `c` of `m` around `found` (grid spacing `d_z`).
 #[inline]
