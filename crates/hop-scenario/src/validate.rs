@@ -19,11 +19,36 @@ use crate::schema::{
 };
 use crate::{Problem, Result, Scenario, ScenarioError};
 
+/// The largest `policies.k` upper bound (see the message where it is checked).
+pub const MAX_GAIN: Real = 8.0;
+
 /// Largest number of gust sinusoids the simulator accepts (mirrors hop-sim's limit).
 const MAX_GUST_COMPONENTS: usize = 1024;
 
 /// Slack for comparisons against bounds the user writes as decimals (pi/2, section lengths).
 const SLACK: Real = 1e-12;
+
+/// The largest magnitudes a scenario's values may have: far beyond any hopper's, far below where
+/// sums overflow, figures lose their axes or a flight takes forever (`docs/scenarios.md`,
+/// "Limits").
+pub mod magnitude {
+    use hop_dynamics::Real;
+    /// Horizontal positions (terrain pieces, start, goal), m.
+    pub const POSITION: Real = 1e6;
+    /// Heights (ground, hole floors, start, goal, the unknown map's guess), m.
+    pub const HEIGHT: Real = 1e4;
+    /// Speeds (start, goal, the policies' speed ranges), m/s.
+    pub const SPEED: Real = 1e3;
+    /// Wind forces (constant, gust amplitude), N per kg of the hopper.
+    pub const WIND_PER_KG: Real = 1e3;
+    /// Errors of the sensed map (`sensed_height_error`, `sensed_error`) and measurement noise, m
+    /// or m/s.
+    pub const ERROR: Real = 100.0;
+    /// The integration time step, s.
+    pub const TIME_STEP: Real = 1.0;
+    /// Planner weights and step cost.
+    pub const WEIGHT: Real = 1e6;
+}
 
 /// Collects problems (and notes: what was accepted with a change, such as rounding).
 #[derive(Debug, Default)]
@@ -84,6 +109,44 @@ impl Checker {
         } else {
             true
         }
+    }
+
+    /// `v` is finite and `|v| <= max`; `unit` follows the bound in the message.
+    fn within(&mut self, field: &str, v: Real, max: Real, unit: &str) -> bool {
+        if !self.finite(field, v) {
+            false
+        } else if v.abs() > max {
+            self.push(
+                field,
+                num(v),
+                format!(
+                    "must be at most {}{} in magnitude",
+                    num(max),
+                    unit_suffix(unit)
+                ),
+            );
+            false
+        } else {
+            true
+        }
+    }
+
+    /// [`Checker::range`], each bound at most `max` in magnitude.
+    fn range_within(&mut self, field: &str, r: Range, max: Real, unit: &str) -> Option<Interval> {
+        let checked = self.range(field, r)?;
+        if checked.lo.abs().max(checked.hi.abs()) > max {
+            self.push(
+                field,
+                range(r),
+                format!(
+                    "bounds must be at most {}{} in magnitude",
+                    num(max),
+                    unit_suffix(unit)
+                ),
+            );
+            return None;
+        }
+        Some(checked)
     }
 
     /// `r` has finite bounds with `lo <= hi`.
@@ -147,17 +210,22 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
         c.positive(field, v);
     }
     disturbances(&mut c, def);
-    c.positive("planner.step_cost", def.planner.step_cost);
-    c.non_negative(
-        "planner.safety_weight",
-        def.planner.safety_weight,
-        "a weight",
-    );
-    c.non_negative(
-        "planner.height_weight",
-        def.planner.height_weight,
-        "a weight",
-    );
+    if c.positive("planner.step_cost", def.planner.step_cost) {
+        c.within(
+            "planner.step_cost",
+            def.planner.step_cost,
+            magnitude::WEIGHT,
+            "",
+        );
+    }
+    for (field, v) in [
+        ("planner.safety_weight", def.planner.safety_weight),
+        ("planner.height_weight", def.planner.height_weight),
+    ] {
+        if c.non_negative(field, v, "a weight") {
+            c.within(field, v, magnitude::WEIGHT, "");
+        }
+    }
     if def.max_hops == 0 {
         c.push("max_hops", "0", "must be at least 1");
     } else if def.max_hops > MAX_HOPS {
@@ -167,7 +235,9 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
             format!("must be at most {MAX_HOPS} (a run of that many hops takes minutes)"),
         );
     }
-    c.positive("time_step", def.time_step);
+    if c.positive("time_step", def.time_step) {
+        c.within("time_step", def.time_step, magnitude::TIME_STEP, "s");
+    }
     let plant = params.as_ref().and_then(|p| plant(&mut c, &def.plant, p));
     sensing_checks(&mut c, def);
 
@@ -413,10 +483,11 @@ fn terrain(c: &mut Checker, field: &str, defs: &[PieceDef]) -> Option<Terrain> {
     for (i, p) in defs.iter().enumerate() {
         let path = format!("{field}[{i}]");
         let (start, end) = p.span();
-        let mut ok = c.finite(&format!("{path}.start"), start);
-        ok &= c.finite(&format!("{path}.end"), end);
+        let mut ok = c.within(&format!("{path}.start"), start, magnitude::POSITION, "m");
+        ok &= c.within(&format!("{path}.end"), end, magnitude::POSITION, "m");
         if let Some(h) = p.height() {
-            ok &= c.finite(&format!("{path}.{}", p.height_field()), h);
+            let field = format!("{path}.{}", p.height_field());
+            ok &= c.within(&field, h, magnitude::HEIGHT, "m");
         }
         if !ok {
             previous = None;
@@ -586,11 +657,21 @@ fn terrain_problem(
 
 /// Checks the policy parameters; returns the checked ranges the goal checks use.
 fn policies(c: &mut Checker, p: &PoliciesDef) -> CheckedPolicies {
-    let section = c
-        .positive("policies.section_length", p.section_length)
-        .then_some(p.section_length);
+    let section = (c.positive("policies.section_length", p.section_length)
+        && c.within(
+            "policies.section_length",
+            p.section_length,
+            magnitude::POSITION,
+            "m",
+        ))
+    .then_some(p.section_length);
 
-    let forward_speed = c.range("policies.forward_speed", p.forward_speed);
+    let forward_speed = c.range_within(
+        "policies.forward_speed",
+        p.forward_speed,
+        magnitude::SPEED,
+        "m/s",
+    );
     if let Some(r) = forward_speed {
         if r.lo < 0.0 {
             c.push(
@@ -600,21 +681,28 @@ fn policies(c: &mut Checker, p: &PoliciesDef) -> CheckedPolicies {
             );
         }
     }
-    let stop_speed = c
-        .non_negative("policies.stop_speed", p.stop_speed, "a speed")
-        .then_some(p.stop_speed);
+    let stop_speed = (c.non_negative("policies.stop_speed", p.stop_speed, "a speed")
+        && c.within("policies.stop_speed", p.stop_speed, magnitude::SPEED, "m/s"))
+    .then_some(p.stop_speed);
 
-    let apex_height = c.range("policies.apex_height", p.apex_height).filter(|r| {
-        let ok = r.lo > 0.0;
-        if !ok {
-            c.push(
-                "policies.apex_height",
-                range(p.apex_height),
-                "the minimum apex height (lo) must be positive",
-            );
-        }
-        ok
-    });
+    let apex_height = c
+        .range_within(
+            "policies.apex_height",
+            p.apex_height,
+            magnitude::HEIGHT,
+            "m",
+        )
+        .filter(|r| {
+            let ok = r.lo > 0.0;
+            if !ok {
+                c.push(
+                    "policies.apex_height",
+                    range(p.apex_height),
+                    "the minimum apex height (lo) must be positive",
+                );
+            }
+            ok
+        });
 
     if p.energy_levels.is_empty() {
         c.push(
@@ -626,7 +714,10 @@ fn policies(c: &mut Checker, p: &PoliciesDef) -> CheckedPolicies {
     rules::energy_levels_non_negative(c, p);
     for (i, &level) in p.energy_levels.iter().enumerate() {
         let field = format!("policies.energy_levels[{i}]");
-        if let (Some(r), Some(h)) = (c.range(&field, level), apex_height) {
+        if let (Some(r), Some(h)) = (
+            c.range_within(&field, level, magnitude::HEIGHT, "m"),
+            apex_height,
+        ) {
             if r.hi < h.lo {
                 c.push(
                     field,
@@ -646,6 +737,17 @@ fn policies(c: &mut Checker, p: &PoliciesDef) -> CheckedPolicies {
                 "policies.k",
                 range(p.k),
                 "the smallest gain (lo) must be positive",
+            );
+        } else if r.hi > MAX_GAIN {
+            c.push(
+                "policies.k",
+                range(p.k),
+                format!(
+                    "the largest gain (hi) must be at most {MAX_GAIN}: larger gains make the goal \
+                     sets so tall that the witness search's grid over them (64 nodes per axis) \
+                     misses hand-overs (fig9: 94,909 edges with k up to 2, 121,638 up to 6, \
+                     112,822 up to 10, 61,784 up to 20, 1,290 up to 100)"
+                ),
             );
         }
     }
@@ -667,7 +769,10 @@ fn policies(c: &mut Checker, p: &PoliciesDef) -> CheckedPolicies {
         ("policies.exit_shift", p.exit_shift),
         ("policies.stop_shift", p.stop_shift),
     ] {
-        if let (Some(r), Some(l)) = (c.range(field, shift), section) {
+        if let (Some(r), Some(l)) = (
+            c.range_within(field, shift, magnitude::POSITION, "m"),
+            section,
+        ) {
             if r.width() < l - SLACK {
                 c.push(
                     field,
@@ -698,8 +803,12 @@ struct CheckedPolicies {
 /// Every coordinate of a state is finite.
 fn state(c: &mut Checker, which: &str, s: StateDef) -> bool {
     let mut ok = true;
-    for (coord, v) in [("y", s.y), ("z", s.z), ("yd", s.yd)] {
-        ok &= c.finite(&format!("{which}.{coord}"), v);
+    for (coord, v, max, unit) in [
+        ("y", s.y, magnitude::POSITION, "m"),
+        ("z", s.z, magnitude::HEIGHT, "m"),
+        ("yd", s.yd, magnitude::SPEED, "m/s"),
+    ] {
+        ok &= c.within(&format!("{which}.{coord}"), v, max, unit);
     }
     ok
 }
@@ -829,11 +938,22 @@ fn planner_goal_checks(
 fn disturbances(c: &mut Checker, def: &ScenarioDef) {
     let d = &def.disturbances;
     let w = d.wind;
-    c.finite("disturbances.wind.constant", w.constant);
+    let wind_max = magnitude::WIND_PER_KG * def.model.mass.abs();
+    c.within(
+        "disturbances.wind.constant",
+        w.constant,
+        wind_max,
+        "N (1000 N per kg of model.mass)",
+    );
     let amplitude_ok = c.non_negative(
         "disturbances.wind.gust_amplitude",
         w.gust_amplitude,
         "an amplitude",
+    ) && c.within(
+        "disturbances.wind.gust_amplitude",
+        w.gust_amplitude,
+        wind_max,
+        "N (1000 N per kg of model.mass)",
     );
     if let Some(r) = c.range("disturbances.wind.gust_period", w.gust_period) {
         if r.lo <= 0.0 {
@@ -873,19 +993,30 @@ fn disturbances(c: &mut Checker, def: &ScenarioDef) {
         ("disturbances.actuation_error.theta", a.theta),
         ("disturbances.actuation_error.dy", a.dy),
     ] {
-        c.non_negative(field, v, "a standard deviation");
+        if c.non_negative(field, v, "a standard deviation") {
+            c.within(field, v, magnitude::ERROR, "");
+        }
     }
-    c.non_negative(
+    if c.non_negative(
         "disturbances.sensed_height_error",
         d.sensed_height_error,
         "an error bound",
-    );
+    ) {
+        c.within(
+            "disturbances.sensed_height_error",
+            d.sensed_height_error,
+            magnitude::ERROR,
+            "m",
+        );
+    }
 }
 
 /// The `sensing` section and `sensed_error`: finite values, a positive horizon, a horizon when
 /// nothing is known beyond it.
 fn sensing_checks(c: &mut Checker, def: &ScenarioDef) {
-    c.non_negative("sensed_error", def.sensed_error, "a standard deviation");
+    if c.non_negative("sensed_error", def.sensed_error, "a standard deviation") {
+        c.within("sensed_error", def.sensed_error, magnitude::ERROR, "m");
+    }
     if def.sensed_error > 0.0 && def.disturbances.sensed_height_error > 0.0 {
         // Two draws of one error, each from its own stream: which one a study varies would be
         // anyone's guess.
@@ -913,8 +1044,22 @@ fn sensing_checks(c: &mut Checker, def: &ScenarioDef) {
             "needs a sensing.horizon (nothing would ever be known)",
         );
     }
-    c.finite("sensing.unknown_height", s.unknown_height);
+    c.within(
+        "sensing.unknown_height",
+        s.unknown_height,
+        magnitude::HEIGHT,
+        "m",
+    );
     if let Some(t) = s.tolerance {
         c.non_negative("sensing.tolerance", t, "a tolerance");
+    }
+}
+
+/// ` unit`, or nothing for a number without unit.
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
     }
 }

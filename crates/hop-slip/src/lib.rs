@@ -28,6 +28,6 @@ pub mod stance;
 pub use deadbeat::{DeadbeatOptions, DeadbeatSolution, from_ball, solve};
 pub use error::{Error, Result};
 pub use map::{Hop, HopFailure, SlipTouchdown, apex_map, hop};
-pub use params::{DEFAULT_STIFFNESS, SlipControl, SlipLimits, SlipParams};
+pub use params::{DEFAULT_STIFFNESS, MAX_STIFFNESS_PER_KG, SlipControl, SlipLimits, SlipParams};
 pub use reach::{DerivedLimits, ReachRow, derived_limits, reach_row, reach_table};
-pub use stance::{Polar, Stance, StanceFailure};
+pub use stance::{MAX_STANCE_STEPS, Polar, Stance, StanceFailure};

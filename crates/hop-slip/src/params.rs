@@ -10,6 +10,10 @@ use crate::{Error, Result};
 /// at the lower stiffness limit 0.18 m.
 pub const DEFAULT_STIFFNESS: Real = 4000.0;
 
+/// The stiffest leg a SLIP may have, N/m per kg of the body (a radial half period of 3.1 ms):
+/// the stance's step follows the stiffer spring, its time budget the softer one.
+pub const MAX_STIFFNESS_PER_KG: Real = 1e6;
+
 /// The allowed SLIP controls: touchdown angle and the two stiffnesses.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlipLimits {
@@ -93,6 +97,25 @@ impl SlipParams {
             return Err(Error::InvalidRange {
                 field: "limits.stiffness",
                 expected: "must be positive",
+                lo: k.lo,
+                hi: k.hi,
+            });
+        }
+        let weight_per_leg = params.mass() * params.gravity() / params.leg_length();
+        if !(k.lo >= weight_per_leg) {
+            return Err(Error::InvalidRange {
+                field: "limits.stiffness",
+                expected: "must be at least m g / l0 (a softer leg cannot hold the body up at \
+                           full compression)",
+                lo: k.lo,
+                hi: k.hi,
+            });
+        }
+        if !(k.hi <= MAX_STIFFNESS_PER_KG * params.mass()) {
+            return Err(Error::InvalidRange {
+                field: "limits.stiffness",
+                expected: "must be at most 1e6 N/m per kg of the body (a stiffer leg's stance \
+                           needs more integration steps than a run can afford)",
                 lo: k.lo,
                 hi: k.hi,
             });

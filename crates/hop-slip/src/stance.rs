@@ -168,6 +168,11 @@ enum Event {
 const MAX_STANCE_PERIODS: Real = 50.0;
 /// Steps per half period at the stiffer of the two stiffnesses.
 const STEPS_PER_HALF_PERIOD: Real = 40.0;
+/// Most integration steps of one stance (accepted and rejected): a stance within the time budget
+/// takes at most `MAX_STANCE_PERIODS x STEPS_PER_HALF_PERIOD x sqrt(K_stiff / K_soft)` accepted
+/// steps, 5,657 with the default limits; beyond this the stance ends as stalled, whatever the
+/// stiffnesses a caller passes.
+pub const MAX_STANCE_STEPS: usize = 200_000;
 
 /// Integrates the stance from a touchdown with body velocity `velocity` and the foot at `foot`.
 ///
@@ -218,7 +223,9 @@ pub fn integrate(
     let mut y = touchdown.to_state();
     let mut h = tol.max_step * 0.25;
     let body = |s: &State| foot + Polar::from_state(s).body_offset();
+    let mut steps = 0usize;
     loop {
+        steps += 1;
         let k = match mode {
             Mode::Compression => u.compression,
             Mode::Decompression => u.decompression,
@@ -232,7 +239,7 @@ pub fn integrate(
                 (g / r) * th.sin() - 2.0 * rd * thd / r,
             ]
         };
-        if t > time_budget {
+        if t > time_budget || steps > MAX_STANCE_STEPS {
             stance.end = Polar::from_state(&y);
             stance.duration = t;
             stance.failure = Some(StanceFailure::Stalled);

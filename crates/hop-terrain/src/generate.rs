@@ -38,6 +38,10 @@ pub struct TerrainGenerator {
 /// The largest terrain the generator makes, m.
 pub const MAX_GENERATED_LENGTH: Real = 100_000.0;
 
+/// The most sections a generated terrain may have (`length / section`): a million, about 10^7
+/// policies, beyond any machine's graph.
+pub const MAX_GENERATED_SECTIONS: Real = 1e6;
+
 /// Height of a generated hole's floor below its lower neighbour, m.
 const HOLE_FLOOR: Real = 1.0;
 /// Heights stay within `[-LIMIT, LIMIT]`, m.
@@ -55,6 +59,12 @@ impl TerrainGenerator {
         }
         if !(self.length <= MAX_GENERATED_LENGTH) {
             return Some(("length", "must be at most 100 km"));
+        }
+        if !(self.length / l <= MAX_GENERATED_SECTIONS) {
+            return Some((
+                "section",
+                "must be at least length / 1,000,000 (at most a million sections)",
+            ));
         }
         if !(self.steps.is_finite() && (0.0..=LIMIT).contains(&self.steps)) {
             return Some(("steps", "must lie in [0, 0.5] m"));

@@ -34,5 +34,5 @@ mod generate;
 mod terrain;
 
 pub use error::{Error, Result};
-pub use generate::{MAX_GENERATED_LENGTH, TerrainGenerator};
+pub use generate::{MAX_GENERATED_LENGTH, MAX_GENERATED_SECTIONS, TerrainGenerator};
 pub use terrain::{Contact, ContactKind, HOLE_DEPTH, Piece, PieceSpec, Surface, Terrain, Window};

@@ -195,7 +195,7 @@ fn numbers_in_messages_have_few_digits() {
         "terrain",
         "[Ground(start: 0.0, end: 18446744073709551615.0, height: 0.0)]",
     )]);
-    assert!(huge.contains("1.84467e19 m of ground"), "{huge}");
+    assert!(huge.contains("terrain[0].end = 1.84467e19"), "{huge}");
     for text in [tiny, huge] {
         let longest_number = text
             .split(|c: char| !c.is_ascii_digit())

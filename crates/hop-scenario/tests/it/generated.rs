@@ -59,6 +59,15 @@ fn bad_generator_parameters_name_their_field() {
     assert!(m.contains("terrain_generator.walls = 0.7"), "{m}");
     let m = problems(&[("terrain_generator", "(steps: 2.0)")]);
     assert!(m.contains("terrain_generator.steps = 2.0"), "{m}");
+    // Went out of memory generating 10^302 sections.
+    let m = problems(&[(
+        "terrain_generator",
+        "(seed: 1, length: 100.0, section: 1e-300)",
+    )]);
+    assert!(
+        m.contains("terrain_generator.section = 1e-300: must be at least length / 1,000,000"),
+        "{m}"
+    );
 }
 
 #[test]

@@ -29,6 +29,31 @@ fn nan_and_inf_literals_anywhere() {
     ]));
 }
 
+/// Finite but absurd magnitudes: each names its field and bound (they used to overflow a sum,
+/// hang a run, print `inf` in the table or 300-digit axis labels).
+#[test]
+fn huge_finite_values_are_bounded() {
+    assert_snapshot!(problems(&[
+        (
+            "terrain",
+            "[Ground(start: -1e300, end: 2.0, height: 1e300), Hole(start: 2.0, end: 2.5, floor: -1e300), \
+             Ground(start: 2.5, end: 1e308, height: 0.3)]"
+        ),
+        ("start", "(y: 0.5, z: 1.2, yd: 1e308)"),
+        (
+            "policies",
+            "(forward_speed: (0.0, 1e308), k: (0.5, 100.0), energy_levels: [(0.2, 1e300)])"
+        ),
+        (
+            "disturbances",
+            "(wind: (constant: 1e308, gust_amplitude: 1e308), measurement_noise: (z: 1e300), \
+             sensed_height_error: 1e308)"
+        ),
+        ("planner", "(step_cost: 1e308, height_weight: 1e308)"),
+        ("time_step", "1e308"),
+    ]));
+}
+
 // --- Model ---------------------------------------------------------------------------------------
 
 #[test]
@@ -383,6 +408,16 @@ fn bad_slip_parameters_name_their_field() {
             "plant.limits.stiffness",
         ),
         ("Slip(min_leg_fraction: 1.5)", "plant.min_leg_fraction"),
+        // Hung `run` in the stance integration (a step for the stiff spring, a time budget for
+        // the soft one).
+        (
+            "Slip(limits: (stiffness: (2000.0, 1e15)))",
+            "plant.limits.stiffness",
+        ),
+        (
+            "Slip(limits: (stiffness: (1e-300, 16000.0)))",
+            "plant.limits.stiffness",
+        ),
     ] {
         let text = problems(&[("plant", plant)]);
         assert!(

@@ -163,3 +163,23 @@ fn events_land_on_their_guards() {
         body.x
     );
 }
+
+/// Stiffnesses no validated limits allow, passed straight to the library: the stance ends (as
+/// stalled) after at most `MAX_STANCE_STEPS` steps instead of integrating a 1e-300 N/m spring's
+/// half period in steps sized for a 1e15 N/m one (a `run` hung there before the step cap).
+#[test]
+fn a_stance_with_absurd_stiffnesses_ends() {
+    let p = params();
+    let s = slip();
+    for (compression, decompression) in [(1e15, 1e-300), (1e-300, 1e15), (1e15, 1e15)] {
+        let u = SlipControl::new(0.1, compression, decompression);
+        let st = stance::integrate(&p, &s, &u, Vector2::ZERO, velocity(1.0, 0.8), &free, false);
+        assert!(
+            st.failure.is_some() || st.duration > 0.0,
+            "{compression} {decompression}: {st:?}"
+        );
+    }
+    let u = SlipControl::new(0.1, 1e15, 1e-300);
+    let st = stance::integrate(&p, &s, &u, Vector2::ZERO, velocity(1.0, 0.8), &free, false);
+    assert_eq!(st.failure, Some(StanceFailure::Stalled), "{st:?}");
+}
