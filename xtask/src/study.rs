@@ -53,8 +53,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
     }
     let bar = progress_bar(policy_estimate(&scenario), "prepares graph");
-    let prepared = prepare(scenario, &GraphOptions::default(), &|| bar.inc(1))?;
+    let prepared = prepare(scenario, &GraphOptions::default(), &|| bar.inc(1));
     bar.finish_and_clear();
+    let prepared = prepared.with_context(|| format!("scenario {}", args.file.display()))?;
     let runs = prepared.study(args.first_seed, args.seeds);
     crate::say!(
         "scenario {}: {} seeds from {}",
@@ -281,6 +282,16 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
         })();
         let prepared = match prepared {
             Ok(p) => p,
+            // A map that cannot be drawn: the study would not be the one its header describes.
+            Err(e)
+                if matches!(
+                    e.downcast_ref::<hop_pipeline::Error>(),
+                    Some(hop_pipeline::Error::SensedMap { .. })
+                ) =>
+            {
+                bar.finish_and_clear();
+                return Err(e.context(args.file.display().to_string()));
+            }
             Err(e) => {
                 crate::say!("seed {seed}: {e:#}");
                 outcomes.push(std::array::from_fn(|_| "no_plan".to_string()));
@@ -335,7 +346,7 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
     } else {
         format!(
             "a new sensed map per seed (height error sd {} m)",
-            scenario.sensed_error
+            hop_scenario::sig(scenario.sensed_error)
         )
     };
     crate::say!(

@@ -67,6 +67,29 @@ pub enum Error {
     /// A sweep's description is meaningless (the message names the argument).
     #[error("sweep: {0}")]
     Sweep(String),
+    /// A sensed map with a random height error could not be made: the error cannot be drawn, or
+    /// the perturbed map is not a terrain. `field` is the scenario field of the error
+    /// (`sensed_error`, `disturbances.sensed_height_error`), `value` its value as printed.
+    #[error("{field} = {value}: {reason}")]
+    SensedMap {
+        /// The scenario field of the height error.
+        field: &'static str,
+        /// Its value, as printed.
+        value: String,
+        /// What went wrong.
+        reason: String,
+    },
+}
+
+impl Error {
+    /// A [`Error::SensedMap`] of the height error `field` with value `value`.
+    fn sensed_map(field: &'static str, value: Real, reason: impl Into<String>) -> Self {
+        Error::SensedMap {
+            field,
+            value: hop_scenario::sig(value),
+            reason: reason.into(),
+        }
+    }
 }
 
 impl From<hop_regions::Error> for Error {
@@ -164,8 +187,8 @@ pub fn prepare(
     graph_options: &GraphOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Prepared> {
-    if scenario.sensed_height_error > 0.0 {
-        scenario.sensed = perturbed_sensed(&scenario, scenario.disturbances.seed);
+    if scenario.sensed_height_error != 0.0 {
+        scenario.sensed = perturbed_sensed(&scenario, scenario.disturbances.seed)?;
         scenario.sensed_height_error = 0.0;
     }
     let mut timings = Timings::default();
@@ -226,7 +249,7 @@ pub fn prepare_seeded(
     graph_options: &GraphOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Prepared> {
-    scenario.sensed = sensed_with_error(&scenario, seed);
+    scenario.sensed = sensed_with_error(&scenario, seed)?;
     prepare(scenario, graph_options, progress)
 }
 
@@ -234,14 +257,26 @@ pub fn prepare_seeded(
 /// height but the goal's (the goal apex is given in absolute height: a map that moves the goal's
 /// ground would make the goal itself unreachable), drawn from `seed` (ChaCha8, its own stream);
 /// the sensed terrain itself when `sensed_error` is 0.
-pub fn sensed_with_error(scenario: &Scenario, seed: u64) -> Terrain {
+///
+/// # Errors
+///
+/// [`Error::SensedMap`] naming `sensed_error` when it is not a finite standard deviation `>= 0`,
+/// or when the perturbed map is not a terrain (a height overflowed): the study would otherwise
+/// not run on the map its header describes.
+pub fn sensed_with_error(scenario: &Scenario, seed: u64) -> Result<Terrain> {
+    const FIELD: &str = "sensed_error";
     let sd = scenario.sensed_error;
-    let Ok(normal) = Normal::new(0.0, sd) else {
-        return scenario.sensed.clone();
-    };
-    if !(sd > 0.0) {
-        return scenario.sensed.clone();
+    if sd == 0.0 {
+        return Ok(scenario.sensed.clone());
     }
+    if !(sd > 0.0 && sd.is_finite()) {
+        return Err(Error::sensed_map(
+            FIELD,
+            sd,
+            "must be a finite standard deviation >= 0",
+        ));
+    }
+    let normal = Normal::new(0.0, sd).map_err(|e| Error::sensed_map(FIELD, sd, e.to_string()))?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(11);
     let goal_piece = scenario.sensed.piece_index_at(scenario.goal.y);
@@ -260,7 +295,13 @@ pub fn sensed_with_error(scenario: &Scenario, seed: u64) -> Terrain {
             surface: p.surface,
         })
         .collect();
-    Terrain::new(&pieces).unwrap_or_else(|_| scenario.sensed.clone())
+    Terrain::new(&pieces).map_err(|e| {
+        Error::sensed_map(
+            FIELD,
+            sd,
+            format!("the sensed map with this error (seed {seed}) is not a terrain: {e}"),
+        )
+    })
 }
 
 impl Prepared {

@@ -14,6 +14,7 @@ use hop_graph::GraphOptions;
 use hop_scenario::Scenario;
 use hop_sim::{CrashCause, Disturbances, Outcome, Run, simulate};
 use hop_terrain::{PieceSpec, Surface, Terrain};
+use rand::distr::uniform::SampleRange;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 
@@ -324,29 +325,59 @@ pub struct Sweep {
 /// The sensed terrain of `scenario` with every ground piece's height shifted by an amount drawn
 /// uniformly in `[-e, e]`, `e = scenario.sensed_height_error` (ChaCha8 from `seed`, stream 2);
 /// holes keep their floors. The sensed terrain itself when `e = 0`.
-pub fn perturbed_sensed(scenario: &Scenario, seed: u64) -> Terrain {
+///
+/// # Errors
+///
+/// [`Error::SensedMap`] naming `disturbances.sensed_height_error` when `e` is not finite and
+/// `>= 0`, when `[-e, e]` is too wide to draw from (`2 e` overflows), or when a shifted map is not
+/// a terrain (a height overflowed).
+pub fn perturbed_sensed(scenario: &Scenario, seed: u64) -> Result<Terrain> {
+    const FIELD: &str = "disturbances.sensed_height_error";
     let e = scenario.sensed_height_error;
-    if !(e > 0.0) {
-        return scenario.sensed.clone();
+    if e == 0.0 {
+        return Ok(scenario.sensed.clone());
+    }
+    if !(e > 0.0 && e.is_finite()) {
+        return Err(Error::sensed_map(FIELD, e, "must be finite and >= 0 (m)"));
     }
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(2);
-    let specs: Vec<PieceSpec> = scenario
+    let specs = scenario
         .sensed
         .pieces()
         .iter()
-        .map(|p| PieceSpec {
-            start: p.start,
-            end: p.end,
-            height: match p.surface {
-                Surface::Ground => p.height + rng.random_range(-e..=e),
+        .map(|p| {
+            let height = match p.surface {
+                // `random_range` without its unwrap: the same draw, an error instead of a panic.
+                Surface::Ground => {
+                    let shift = (-e..=e).sample_single(&mut rng).map_err(|err| {
+                        Error::sensed_map(
+                            FIELD,
+                            e,
+                            format!(
+                                "cannot draw the height error in [-e, e]: its width 2 e is not finite ({err})"
+                            ),
+                        )
+                    })?;
+                    p.height + shift
+                }
                 Surface::Hole => p.height,
-            },
-            surface: p.surface,
+            };
+            Ok(PieceSpec {
+                start: p.start,
+                end: p.end,
+                height,
+                surface: p.surface,
+            })
         })
-        .collect();
-    // Shifted heights keep the pieces contiguous and finite: the terrain stays valid.
-    Terrain::new(&specs).unwrap_or_else(|_| scenario.sensed.clone())
+        .collect::<Result<Vec<PieceSpec>>>()?;
+    Terrain::new(&specs).map_err(|err| {
+        Error::sensed_map(
+            FIELD,
+            e,
+            format!("the sensed map with this error (seed {seed}) is not a terrain: {err}"),
+        )
+    })
 }
 
 /// The start apex of a trial: the scenario's start moved by a uniform draw within `spread`
@@ -440,11 +471,11 @@ pub fn sweep(
                     ..s.disturbances.clone()
                 };
                 let start = trial_start(s.start, options.start_spread, seed);
-                let out = match &shared {
+                let out = (|| match &shared {
                     Some(prepared) => Ok(Some(trial(prepared, start, &disturbances))),
                     None => {
                         let mut own = s.clone();
-                        own.sensed = perturbed_sensed(&s, seed);
+                        own.sensed = perturbed_sensed(&s, seed)?;
                         own.sensed_height_error = 0.0;
                         match prepare(own, &options.graph, &|| {}) {
                             Ok(prepared) => Ok(Some(trial(&prepared, start, &disturbances))),
@@ -453,7 +484,7 @@ pub fn sweep(
                             Err(e) => Err(e),
                         }
                     }
-                };
+                })();
                 progress();
                 out
             })

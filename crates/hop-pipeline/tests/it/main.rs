@@ -3,6 +3,7 @@
 mod banded;
 mod gate;
 mod recovery;
+mod robust;
 
 use std::path::Path;
 
