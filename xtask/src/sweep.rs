@@ -3,7 +3,9 @@
 
 use std::path::PathBuf;
 
-use hop_pipeline::{GraphOptions, SweepOptions, Vary, sweep};
+use anyhow::Context;
+
+use hop_pipeline::{GraphOptions, SweepOptions, Vary, check_sweep, sweep, value_text};
 use hop_report::{SweepFigure, SweepSeries, sweep_figure};
 
 use crate::common::{load_scenario, progress_bar};
@@ -16,14 +18,15 @@ pub struct Args {
     #[arg(value_name = "FILE")]
     file: PathBuf,
     /// A varied quantity as its schema field path and its values, e.g.
-    /// `disturbances.wind.constant=0:0.3:7`; several give a grid (the first is the figure's x).
+    /// `disturbances.wind.constant=0:0.3:7`; several give a grid (the first is the figure's x;
+    /// each quantity once, at most 1,000,000 grid points).
     #[arg(long, value_name = "NAME=FROM:TO:STEPS")]
     vary: Vec<String>,
-    /// Trials per grid point (disturbance seeds `seed .. seed + N`).
+    /// Trials per grid point (disturbance seeds `seed .. seed + N`; 1 to 1,000,000).
     #[arg(long, default_value_t = 100)]
     trials: u64,
     /// Draw each trial's start apex uniformly within `Y,Z,YD` (m, m, m/s) of the scenario's start,
-    /// e.g. `0.1,0.1,0.1`.
+    /// e.g. `0.1,0.1,0.1` (finite, >= 0, and `2 x` each finite).
     #[arg(long, value_name = "Y,Z,YD", value_delimiter = ',')]
     start_spread: Option<Vec<f64>>,
     /// Output folder of `<scenario>-sweep.csv` and `<scenario>-sweep.svg`.
@@ -31,9 +34,10 @@ pub struct Args {
     out: PathBuf,
 }
 
-/// Runs the sweep, prints the table, writes the CSV and the figure.
-pub fn run(args: &Args) -> anyhow::Result<()> {
-    let scenario = load_scenario(&args.file)?;
+/// The grid and the options of the arguments, checked before any work
+/// (`hop_pipeline::check_sweep`: `--trials` from 1 to `MAX_TRIALS`, a `--start-spread` whose
+/// ranges are finite, no quantity varied twice, at most `MAX_POINTS` grid points).
+fn setup(args: &Args) -> anyhow::Result<(Vec<Vary>, SweepOptions)> {
     let varies = args
         .vary
         .iter()
@@ -52,10 +56,20 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         start_spread,
         graph: GraphOptions::default(),
     };
+    check_sweep(&varies, &options)?;
+    Ok((varies, options))
+}
+
+/// Runs the sweep, prints the table, writes the CSV and the figure.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let (varies, options) = setup(args)?;
+    let scenario = load_scenario(&args.file)?;
+    // At most MAX_POINTS x MAX_TRIALS (checked): no overflow.
     let points: u64 = varies.iter().map(|v| v.values.len() as u64).product();
     let bar = progress_bar(points * args.trials, "trials");
-    let result = sweep(&scenario, &varies, &options, &|| bar.inc(1))?;
+    let result = sweep(&scenario, &varies, &options, &|| bar.inc(1));
     bar.finish_and_clear();
+    let result = result.with_context(|| format!("scenario {}", args.file.display()))?;
     crate::say!(
         "scenario {}: {} grid points x {} trials{}",
         scenario.name,
@@ -87,7 +101,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .iter()
             .zip(&p.values)
             .skip(1)
-            .map(|(n, v)| format!("{} {v}", n.rsplit('.').next().unwrap_or(n)))
+            .map(|(n, v)| format!("{} {}", n.rsplit('.').next().unwrap_or(n), value_text(*v)))
             .collect();
         for (controller, t) in [("reactive", &p.reactive), ("open_loop", &p.open_loop)] {
             let label = if rest.is_empty() {
@@ -118,4 +132,132 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "figure",
     )?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Debug, Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: Args,
+    }
+
+    /// The error of `sweep FILE ARGS...`'s argument checks (no file is read).
+    fn refused(args: &[&str]) -> String {
+        let cli = Cli::try_parse_from(["sweep", "none.ron"].iter().chain(args))
+            .unwrap_or_else(|e| panic!("{e}"));
+        match setup(&cli.args) {
+            Ok(_) => panic!("{args:?} accepted"),
+            Err(e) => format!("{e:#}"),
+        }
+    }
+
+    fn accepted(args: &[&str]) -> (Vec<Vary>, SweepOptions) {
+        let cli = Cli::try_parse_from(["sweep", "none.ron"].iter().chain(args))
+            .unwrap_or_else(|e| panic!("{e}"));
+        setup(&cli.args).unwrap_or_else(|e| panic!("{args:?}: {e:#}"))
+    }
+
+    #[test]
+    fn a_start_spread_whose_range_is_not_finite_is_refused() {
+        let e = refused(&["--trials", "2", "--start-spread", "1e308,0,0"]);
+        assert!(
+            e.contains("--start-spread") && e.contains("not finite"),
+            "{e}"
+        );
+        for bad in ["NaN,0,0", "0,inf,0", "0,0,-1"] {
+            let e = refused(&["--start-spread", bad]);
+            assert!(
+                e.contains("--start-spread") && e.contains("finite and >= 0"),
+                "{e}"
+            );
+        }
+        let e = refused(&["--start-spread", "0.1,0.1"]);
+        assert!(e.contains("three numbers"), "{e}");
+        let (_, options) = accepted(&["--start-spread", "8e307,0.1,0"]);
+        assert_eq!(options.start_spread, Some([8e307, 0.1, 0.0]));
+    }
+
+    #[test]
+    fn trials_are_capped() {
+        let e = refused(&[
+            "--trials",
+            "18446744073709551615",
+            "--vary",
+            "disturbances.wind.constant=0:1:2",
+        ]);
+        assert!(
+            e.contains("--trials must be from 1 to 1000000, got 18446744073709551615"),
+            "{e}"
+        );
+        let e = refused(&["--trials", "0"]);
+        assert!(e.contains("--trials must be from 1"), "{e}");
+        assert_eq!(accepted(&["--trials", "1000000"]).1.trials, 1_000_000);
+    }
+
+    #[test]
+    fn a_quantity_varied_twice_is_refused() {
+        let e = refused(&[
+            "--vary",
+            "disturbances.wind.constant=0:1:2",
+            "--vary",
+            "disturbances.wind.constant=0:2:3",
+        ]);
+        assert!(
+            e.contains("--vary: disturbances.wind.constant is varied twice"),
+            "{e}"
+        );
+        let e = refused(&[
+            "--vary",
+            "disturbances.measurement_noise=0:0.1:2",
+            "--vary",
+            "disturbances.measurement_noise.z=0:0.1:2",
+        ]);
+        assert!(
+            e.contains(
+                "disturbances.measurement_noise and disturbances.measurement_noise.z set the same quantity"
+            ),
+            "{e}"
+        );
+        let (varies, _) = accepted(&[
+            "--vary",
+            "disturbances.measurement_noise.y=0:0.1:2",
+            "--vary",
+            "disturbances.measurement_noise.z=0:0.1:2",
+        ]);
+        assert_eq!(varies.len(), 2);
+    }
+
+    #[test]
+    fn too_many_grid_points_are_refused() {
+        let e = refused(&[
+            "--vary",
+            "disturbances.wind.constant=0:1:1000",
+            "--vary",
+            "disturbances.wind.gust_amplitude=0:1:1000",
+            "--vary",
+            "disturbances.actuation_error.k=0:1:2",
+        ]);
+        assert!(e.contains("1000 x 1000 x 2 grid points"), "{e}");
+    }
+
+    #[test]
+    fn huge_vary_values_are_what_was_asked_and_negative_ones_named() {
+        // 0:1e308:2 is 0 and 1e308 (the rounding to 12 decimals used to make it inf).
+        let (varies, _) = accepted(&["--vary", "disturbances.wind.constant=0:1e308:2"]);
+        assert_eq!(varies[0].values, vec![0.0, 1e308]);
+        // TO - FROM overflows: still the values between them.
+        let (varies, _) = accepted(&["--vary", "disturbances.wind.constant=-1e308:1e308:3"]);
+        assert_eq!(varies[0].values, vec![-1e308, 0.0, 1e308]);
+        let e = refused(&["--vary", "disturbances.wind.constant=0:inf:2"]);
+        assert!(e.contains("`inf` is not a finite number"), "{e}");
+        let e = refused(&["--vary", "disturbances.wind.gust_amplitude=-1:1:3"]);
+        assert!(
+            e.contains("disturbances.wind.gust_amplitude must be >= 0, got -1.0"),
+            "{e}"
+        );
+    }
 }

@@ -50,8 +50,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 pub use sweep::{
-    FAILURE_KINDS, Knob, MAX_STEPS, Sweep, SweepOptions, SweepPoint, Tally, Vary, failure_kind,
-    perturbed_sensed, sweep, trial_start, wilson,
+    FAILURE_KINDS, Knob, MAX_POINTS, MAX_STEPS, MAX_TRIALS, Sweep, SweepOptions, SweepPoint, Tally,
+    Vary, check_sweep, failure_kind, perturbed_sensed, sweep, trial_start, value_text, wilson,
 };
 
 /// What can stop a scenario from running. Each variant prints its cause once, in its own

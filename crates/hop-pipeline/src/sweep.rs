@@ -14,8 +14,8 @@ use hop_graph::GraphOptions;
 use hop_scenario::Scenario;
 use hop_sim::{CrashCause, Disturbances, Outcome, Run, simulate};
 use hop_terrain::{PieceSpec, Surface, Terrain};
+use rand::SeedableRng;
 use rand::distr::uniform::SampleRange;
-use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 
 use crate::{Error, Prepared, Result, ideal_controls, prepare};
@@ -104,9 +104,42 @@ impl Knob {
         }
     }
 
-    /// Whether every value is allowed (finite; non-negative except the constant wind).
-    fn accepts(self, value: Real) -> bool {
-        value.is_finite() && (self == Knob::WindConstant || value >= 0.0)
+    /// Why `value` is not allowed (finite; non-negative except the constant wind); `None` when it
+    /// is.
+    fn refuses(self, value: Real) -> Option<String> {
+        if !value.is_finite() {
+            Some(format!("{} must be finite, got {value}", self.path()))
+        } else if self != Knob::WindConstant && value < 0.0 {
+            Some(format!(
+                "{} must be >= 0, got {}",
+                self.path(),
+                hop_scenario::sig(value)
+            ))
+        } else {
+            None
+        }
+    }
+
+    /// The scenario quantities the knob sets, one bit each (`Noise` sets three).
+    fn sets(self) -> u16 {
+        match self {
+            Knob::WindConstant => 1,
+            Knob::GustAmplitude => 1 << 1,
+            Knob::Noise => (1 << 2) | (1 << 3) | (1 << 4),
+            Knob::NoiseY => 1 << 2,
+            Knob::NoiseZ => 1 << 3,
+            Knob::NoiseYd => 1 << 4,
+            Knob::ActuationK => 1 << 5,
+            Knob::ActuationTheta => 1 << 6,
+            Knob::ActuationDy => 1 << 7,
+            Knob::SensedHeightError => 1 << 8,
+        }
+    }
+
+    /// Whether the two knobs set a quantity in common (a knob overlaps itself;
+    /// `disturbances.measurement_noise` overlaps each of its three components).
+    pub fn overlaps(self, other: Knob) -> bool {
+        self.sets() & other.sets() != 0
     }
 }
 
@@ -151,20 +184,35 @@ impl Vary {
         let values: Vec<Real> = (0..steps)
             .map(|i| {
                 if steps == 1 {
-                    from
-                } else {
-                    // Rounded to 12 decimals so that 0:0.3:4 gives 0.1, not 0.09999999999999999.
-                    let v = from + (to - from) * i as Real / (steps - 1) as Real;
-                    (v * 1e12).round() / 1e12
+                    return from;
                 }
+                let t = i as Real / (steps - 1) as Real;
+                let span = to - from;
+                // Between FROM and TO, and finite when they are: TO - FROM overflows only when
+                // they are far apart, then each end is weighted on its own.
+                let v = if span.is_finite() {
+                    from + span * t
+                } else {
+                    from * (1.0 - t) + to * t
+                };
+                // Rounded to 12 decimals so that 0:0.3:4 gives 0.1, not 0.09999999999999999
+                // (not when the rounding itself would overflow: such a value has no decimals).
+                let rounded = (v * 1e12).round() / 1e12;
+                if rounded.is_finite() { rounded } else { v }
             })
             .collect();
-        if let Some(v) = values.iter().find(|v| !knob.accepts(**v)) {
-            return Err(bad(&format!("{} must be >= 0, got {v}", knob.path())));
+        if let Some(why) = values.iter().find_map(|v| knob.refuses(*v)) {
+            return Err(bad(&why));
         }
         Ok(Vary { knob, values })
     }
 }
+
+/// The most trials per grid point a sweep runs (`SweepOptions::trials`, `--trials`).
+pub const MAX_TRIALS: u64 = 1_000_000;
+
+/// The most grid points a sweep has (the product of the `--vary` steps).
+pub const MAX_POINTS: u64 = 1_000_000;
 
 /// Options of a sweep besides the grid.
 #[derive(Debug, Clone, PartialEq)]
@@ -231,6 +279,22 @@ pub fn failure_kind(outcome: &Outcome) -> Option<usize> {
     })
 }
 
+/// What a tally keeps of a run: its failure kind (`None`: success) and its hops.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ended {
+    kind: Option<usize>,
+    hops: u64,
+}
+
+impl Ended {
+    fn of(run: &Run) -> Self {
+        Ended {
+            kind: failure_kind(&run.outcome),
+            hops: run.hops() as u64,
+        }
+    }
+}
+
 /// The outcomes of one controller over the trials of a grid point.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Tally {
@@ -250,12 +314,12 @@ impl Tally {
         self.failures[NO_PLAN] += 1;
     }
 
-    fn add(&mut self, run: &Run) {
+    fn add(&mut self, run: Ended) {
         self.trials += 1;
-        match failure_kind(&run.outcome) {
+        match run.kind {
             None => {
                 self.successes += 1;
-                self.success_hops += run.hops() as u64;
+                self.success_hops += run.hops;
             }
             Some(k) => self.failures[k] += 1,
         }
@@ -380,22 +444,119 @@ pub fn perturbed_sensed(scenario: &Scenario, seed: u64) -> Result<Terrain> {
     })
 }
 
+/// Why a start spread (the half-widths `(y, z, yd)` of [`SweepOptions::start_spread`]) cannot be
+/// drawn from: a half-width not finite or negative, or a range `[-s, s]` whose width `2 s` is not
+/// finite. `None` when it can.
+fn spread_refused(spread: [Real; 3]) -> Option<String> {
+    let shown = || {
+        spread
+            .iter()
+            .map(|v| hop_scenario::sig(*v))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    for (name, s) in ["Y", "Z", "YD"].into_iter().zip(spread) {
+        if !(s.is_finite() && s >= 0.0) {
+            return Some(format!(
+                "--start-spread {}: {name} must be finite and >= 0, got {}",
+                shown(),
+                hop_scenario::sig(s)
+            ));
+        }
+        if !(2.0 * s).is_finite() {
+            return Some(format!(
+                "--start-spread {}: the range of {name}, [-{s:e}, {s:e}], is not finite (its width overflows)",
+                shown()
+            ));
+        }
+    }
+    None
+}
+
 /// The start apex of a trial: the scenario's start moved by a uniform draw within `spread`
 /// (ChaCha8 from `seed`, stream 1).
-pub fn trial_start(start: Apex, spread: Option<[Real; 3]>, seed: u64) -> Apex {
-    let Some([sy, sz, syd]) = spread else {
-        return start;
+///
+/// # Errors
+///
+/// [`Error::Sweep`] naming `--start-spread` when a half-width is not finite, negative, or so
+/// large that its range `[-s, s]` is not finite.
+pub fn trial_start(start: Apex, spread: Option<[Real; 3]>, seed: u64) -> Result<Apex> {
+    let Some(spread) = spread else {
+        return Ok(start);
     };
+    if let Some(why) = spread_refused(spread) {
+        return Err(Error::Sweep(why));
+    }
+    let [sy, sz, syd] = spread;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(1);
     let mut draw = |s: Real| {
         if s > 0.0 {
-            rng.random_range(-s..=s)
+            // `random_range` without its unwrap: the same draw, an error instead of a panic.
+            (-s..=s).sample_single(&mut rng).map_err(|e| {
+                Error::Sweep(format!(
+                    "--start-spread: cannot draw in [-{s:e}, {s:e}] ({e})"
+                ))
+            })
         } else {
-            0.0
+            Ok(0.0)
         }
     };
-    Apex::new(start.y + draw(sy), start.z + draw(sz), start.yd + draw(syd))
+    Ok(Apex::new(
+        start.y + draw(sy)?,
+        start.z + draw(sz)?,
+        start.yd + draw(syd)?,
+    ))
+}
+
+/// Checks a sweep's description before any work: trials from 1 to [`MAX_TRIALS`], a start
+/// spread that can be drawn from, no quantity varied twice (nor `measurement_noise` with one of
+/// its components), every grid value allowed and at most [`MAX_POINTS`] grid points. The errors
+/// name the argument (`--trials`, `--start-spread`, `--vary`).
+pub fn check_sweep(varies: &[Vary], options: &SweepOptions) -> Result<()> {
+    if !(1..=MAX_TRIALS).contains(&options.trials) {
+        return Err(Error::Sweep(format!(
+            "--trials must be from 1 to {MAX_TRIALS}, got {}",
+            options.trials
+        )));
+    }
+    if let Some(why) = options.start_spread.and_then(spread_refused) {
+        return Err(Error::Sweep(why));
+    }
+    for (i, v) in varies.iter().enumerate() {
+        if let Some(earlier) = varies[..i].iter().find(|e| e.knob.overlaps(v.knob)) {
+            let what = if earlier.knob == v.knob {
+                format!("{} is varied twice", v.knob.path())
+            } else {
+                format!(
+                    "{} and {} set the same quantity",
+                    earlier.knob.path(),
+                    v.knob.path()
+                )
+            };
+            return Err(Error::Sweep(format!(
+                "--vary: {what} (the later would override the earlier): vary each quantity once"
+            )));
+        }
+        if v.values.is_empty() {
+            return Err(Error::Sweep(format!("--vary {}: no values", v.knob.path())));
+        }
+        if let Some(why) = v.values.iter().find_map(|x| v.knob.refuses(*x)) {
+            return Err(Error::Sweep(format!("--vary {}: {why}", v.knob.path())));
+        }
+    }
+    let points = varies
+        .iter()
+        .try_fold(1_u64, |n, v| n.checked_mul(v.values.len() as u64))
+        .filter(|n| *n <= MAX_POINTS);
+    if points.is_none() {
+        let steps: Vec<String> = varies.iter().map(|v| v.values.len().to_string()).collect();
+        return Err(Error::Sweep(format!(
+            "--vary: {} grid points are more than {MAX_POINTS}: use fewer steps",
+            steps.join(" x ")
+        )));
+    }
+    Ok(())
 }
 
 /// One trial's two runs from `start` under `disturbances`, over a prepared plan.
@@ -424,16 +585,7 @@ pub fn sweep(
     options: &SweepOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Sweep> {
-    if options.trials == 0 {
-        return Err(Error::Sweep("--trials must be at least 1".to_string()));
-    }
-    if let Some(s) = options.start_spread {
-        if s.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
-            return Err(Error::Sweep(format!(
-                "start spread must be finite and >= 0, got {s:?}"
-            )));
-        }
-    }
+    check_sweep(varies, options)?;
     // The grid, the last quantity varying fastest.
     let mut grid: Vec<Vec<Real>> = vec![Vec::new()];
     for v in varies {
@@ -462,7 +614,8 @@ pub fn sweep(
         } else {
             Some(prepare(s.clone(), &options.graph, &|| {})?)
         };
-        let runs: Vec<Result<Option<(Run, Run)>>> = (0..options.trials)
+        // Per trial only what the tallies keep (not the runs: a point may have a million trials).
+        let runs: Vec<Result<Option<(Ended, Ended)>>> = (0..options.trials)
             .into_par_iter()
             .map(|t| {
                 let seed = base_seed.wrapping_add(t);
@@ -470,23 +623,26 @@ pub fn sweep(
                     seed,
                     ..s.disturbances.clone()
                 };
-                let start = trial_start(s.start, options.start_spread, seed);
-                let out = (|| match &shared {
-                    Some(prepared) => Ok(Some(trial(prepared, start, &disturbances))),
-                    None => {
-                        let mut own = s.clone();
-                        own.sensed = perturbed_sensed(&s, seed)?;
-                        own.sensed_height_error = 0.0;
-                        match prepare(own, &options.graph, &|| {}) {
-                            Ok(prepared) => Ok(Some(trial(&prepared, start, &disturbances))),
-                            // The goal is out of reach on this trial's map: a failure, not an error.
-                            Err(Error::Planner(_)) => Ok(None),
-                            Err(e) => Err(e),
+                let out = (|| {
+                    let start = trial_start(s.start, options.start_spread, seed)?;
+                    match &shared {
+                        Some(prepared) => Ok(Some(trial(prepared, start, &disturbances))),
+                        None => {
+                            let mut own = s.clone();
+                            own.sensed = perturbed_sensed(&s, seed)?;
+                            own.sensed_height_error = 0.0;
+                            match prepare(own, &options.graph, &|| {}) {
+                                Ok(prepared) => Ok(Some(trial(&prepared, start, &disturbances))),
+                                // The goal is out of reach on this trial's map: a failure, not an
+                                // error.
+                                Err(Error::Planner(_)) => Ok(None),
+                                Err(e) => Err(e),
+                            }
                         }
                     }
                 })();
                 progress();
-                out
+                out.map(|o| o.map(|(r, o)| (Ended::of(&r), Ended::of(&o))))
             })
             .collect();
         let mut point = SweepPoint {
@@ -497,8 +653,8 @@ pub fn sweep(
         for r in runs {
             match r? {
                 Some((reactive, open_loop)) => {
-                    point.reactive.add(&reactive);
-                    point.open_loop.add(&open_loop);
+                    point.reactive.add(reactive);
+                    point.open_loop.add(open_loop);
                 }
                 None => {
                     point.reactive.add_no_plan();
@@ -513,6 +669,16 @@ pub fn sweep(
         trials: options.trials,
         points,
     })
+}
+
+/// A grid value as the table, the CSV and the figure print it: the shortest text that reads
+/// back as the value, in exponent form from `1e16` up (not 17 digits and more).
+pub fn value_text(v: Real) -> String {
+    if v.abs() >= 1e16 {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 impl Sweep {
@@ -539,7 +705,7 @@ impl Sweep {
         let mut rows = Vec::new();
         for p in &self.points {
             for (label, t) in [("reactive", &p.reactive), ("open_loop", &p.open_loop)] {
-                let mut row: Vec<String> = p.values.iter().map(|v| format!("{v}")).collect();
+                let mut row: Vec<String> = p.values.iter().map(|v| value_text(*v)).collect();
                 let (lo, hi) = t.wilson();
                 let mean = t.mean_hops();
                 row.push(label.to_string());

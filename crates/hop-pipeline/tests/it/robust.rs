@@ -1,9 +1,11 @@
 //! Bad input to the pipeline's calls is an error that names the argument or the scenario field,
 //! never a panic, an overflow or a silent fallback (fuzz audit of the command line).
 
+use hop_dynamics::Apex;
 use hop_graph::GraphOptions;
 use hop_pipeline::{
-    Error, SweepOptions, Vary, perturbed_sensed, prepare, prepare_seeded, sensed_with_error, sweep,
+    Error, Knob, MAX_POINTS, MAX_TRIALS, SweepOptions, Vary, check_sweep, perturbed_sensed,
+    prepare, prepare_seeded, sensed_with_error, sweep, trial_start,
 };
 use hop_terrain::Surface;
 use rand::{Rng, SeedableRng};
@@ -41,6 +43,55 @@ fn sweep_error(
     }
 }
 
+/// `--start-spread 1e308,0,0`: `[-1e308, 1e308]` is wider than the largest float. The draw
+/// used to unwrap rand's `NonFinite` error.
+#[test]
+fn a_start_spread_whose_range_overflows_is_an_error() {
+    let start = Apex::new(0.3, 1.1, 0.0);
+    let e = trial_start(start, Some([1e308, 0.0, 0.0]), 1).unwrap_err();
+    let text = e.to_string();
+    assert!(matches!(e, Error::Sweep(_)), "{e:?}");
+    assert!(
+        text.contains("--start-spread") && text.contains("not finite"),
+        "{text}"
+    );
+    for bad in [
+        [f64::NAN, 0.0, 0.0],
+        [0.0, f64::INFINITY, 0.0],
+        [0.0, 0.0, -0.1],
+    ] {
+        let e = trial_start(start, Some(bad), 1).unwrap_err().to_string();
+        assert!(
+            e.contains("--start-spread") && e.contains("finite and >= 0"),
+            "{e}"
+        );
+    }
+    // The sweep refuses it before any work.
+    let options = SweepOptions {
+        trials: 2,
+        start_spread: Some([1e308, 0.0, 0.0]),
+        ..SweepOptions::default()
+    };
+    let e = sweep_error(&small(), &[], &options);
+    assert!(e.contains("--start-spread"), "{e}");
+}
+
+/// The draw is still `random_range`'s, bit for bit (sweeps keep their numbers).
+#[test]
+fn a_trial_start_is_the_same_draw_as_before() {
+    let start = Apex::new(0.3, 1.1, 0.0);
+    let spread = [0.1, 0.0, 8e307];
+    for seed in [0, 1, 17, u64::MAX] {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(1);
+        let y = start.y + rng.random_range(-0.1..=0.1);
+        let yd = start.yd + rng.random_range(-8e307..=8e307);
+        let drawn = trial_start(start, Some(spread), seed).unwrap();
+        assert_eq!(drawn, Apex::new(y, start.z, yd), "seed {seed}");
+    }
+    assert_eq!(trial_start(start, None, 3).unwrap(), start);
+}
+
 /// `disturbances.sensed_height_error: 1e308`: `[-e, e]` cannot be drawn from. `run`, `study` and
 /// `sweep` used to panic on it; the error names the field.
 #[test]
@@ -68,10 +119,7 @@ fn a_sensed_height_error_too_wide_to_draw_is_an_error_naming_the_field() {
     let e = sweep_error(&scenario, &[], &options);
     assert!(e.contains("disturbances.sensed_height_error"), "{e}");
     // ... also when the sweep varies it there.
-    let varies = [Vary {
-        knob: hop_pipeline::Knob::SensedHeightError,
-        values: vec![0.0, 1e308],
-    }];
+    let varies = [Vary::parse("disturbances.sensed_height_error=0:1e308:2").unwrap()];
     let e = sweep_error(&small(), &varies, &options);
     assert!(
         e.contains("disturbances.sensed_height_error = 1e308"),
@@ -101,6 +149,136 @@ fn a_sensed_height_error_shifts_the_ground_by_the_same_draws() {
         assert_eq!(q.height, expected);
     }
     assert_ne!(map, scenario.sensed);
+}
+
+/// `--trials 18446744073709551615` used to overflow the capacity of the trials' results.
+#[test]
+fn trials_beyond_the_cap_are_refused_before_any_work() {
+    let varies = [Vary::parse("disturbances.wind.constant=0:1:2").unwrap()];
+    for trials in [u64::MAX, MAX_TRIALS + 1, 0] {
+        let options = SweepOptions {
+            trials,
+            ..SweepOptions::default()
+        };
+        let e = sweep_error(&small(), &varies, &options);
+        assert!(
+            e.contains(&format!(
+                "--trials must be from 1 to {MAX_TRIALS}, got {trials}"
+            )),
+            "{e}"
+        );
+    }
+    let options = SweepOptions {
+        trials: MAX_TRIALS,
+        ..SweepOptions::default()
+    };
+    assert!(check_sweep(&varies, &options).is_ok());
+}
+
+#[test]
+fn grids_beyond_the_cap_are_refused() {
+    let varies = [
+        Vary::parse("disturbances.wind.constant=0:1:1000").unwrap(),
+        Vary::parse("disturbances.wind.gust_amplitude=0:1:1000").unwrap(),
+        Vary::parse("disturbances.actuation_error.k=0:0.1:2").unwrap(),
+    ];
+    const { assert!(1000 * 1000 * 2 > MAX_POINTS) };
+    let e = check_sweep(&varies, &SweepOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("1000 x 1000 x 2 grid points are more than"),
+        "{e}"
+    );
+    assert!(check_sweep(&varies[..2], &SweepOptions::default()).is_ok());
+    // Values that did not come through `Vary::parse` are checked too.
+    let bad = [Vary {
+        knob: Knob::NoiseY,
+        values: vec![0.0, f64::NAN],
+    }];
+    let e = check_sweep(&bad, &SweepOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("disturbances.measurement_noise.y must be finite, got NaN"),
+        "{e}"
+    );
+}
+
+/// The second `--vary` of a quantity used to override the first silently.
+#[test]
+fn a_quantity_varied_twice_is_refused() {
+    let twice = [
+        Vary::parse("disturbances.wind.constant=0:1:2").unwrap(),
+        Vary::parse("disturbances.wind.constant=0:2:3").unwrap(),
+    ];
+    let e = sweep_error(&small(), &twice, &SweepOptions::default());
+    assert!(
+        e.contains("--vary: disturbances.wind.constant is varied twice"),
+        "{e}"
+    );
+    let overlapping = [
+        Vary::parse("disturbances.measurement_noise.yd=0:0.1:2").unwrap(),
+        Vary::parse("disturbances.measurement_noise=0:0.1:2").unwrap(),
+    ];
+    let e = check_sweep(&overlapping, &SweepOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains(
+            "disturbances.measurement_noise.yd and disturbances.measurement_noise set the same quantity"
+        ),
+        "{e}"
+    );
+    assert!(Knob::Noise.overlaps(Knob::NoiseZ) && Knob::NoiseZ.overlaps(Knob::Noise));
+    assert!(!Knob::NoiseY.overlaps(Knob::NoiseZ));
+    for (a, _) in Knob::ALL {
+        for (b, _) in Knob::ALL {
+            let related = a == b
+                || matches!(
+                    (a, b),
+                    (Knob::Noise, Knob::NoiseY | Knob::NoiseZ | Knob::NoiseYd)
+                        | (Knob::NoiseY | Knob::NoiseZ | Knob::NoiseYd, Knob::Noise)
+                );
+            assert_eq!(a.overlaps(b), related, "{a:?} {b:?}");
+        }
+    }
+}
+
+/// `0:1e308:2` is 0 and 1e308 (the rounding to 12 decimals made it inf, refused as "must be
+/// >= 0" although a wind may be negative).
+#[test]
+fn vary_values_far_apart_are_the_values_asked_for() {
+    let v = Vary::parse("disturbances.wind.constant=0:1e308:2").unwrap();
+    assert_eq!(v.values, vec![0.0, 1e308]);
+    let v = Vary::parse("disturbances.wind.constant=-1e308:1e308:5").unwrap();
+    assert_eq!(v.values, vec![-1e308, -5e307, 0.0, 5e307, 1e308]);
+    assert!(v.values.iter().all(|x| x.is_finite()));
+    // Printed in exponent form, not as 309 digits; the usual values as before.
+    assert_eq!(hop_pipeline::value_text(1e308), "1e308");
+    assert_eq!(hop_pipeline::value_text(-5e307), "-5e307");
+    assert_eq!(hop_pipeline::value_text(0.2), "0.2");
+    assert_eq!(hop_pipeline::value_text(1234.5), "1234.5");
+    // A wind may be negative; a noise may not, and the message says so.
+    assert!(Vary::parse("disturbances.wind.constant=-1:0:3").is_ok());
+    let e = Vary::parse("disturbances.measurement_noise=-1e308:1e308:3")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("disturbances.measurement_noise must be >= 0, got -1e308"),
+        "{e}"
+    );
+    let e = Vary::parse("disturbances.wind.constant=0:1e309:2")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`1e309` is not a finite number"), "{e}");
+    // The usual grids are unchanged.
+    assert_eq!(
+        Vary::parse("disturbances.wind.constant=0:0.3:4")
+            .unwrap()
+            .values,
+        vec![0.0, 0.1, 0.2, 0.3]
+    );
 }
 
 /// `sensed_error: 1e308`: the perturbed map is not a terrain (heights overflow). It used to fall
