@@ -28,24 +28,25 @@ pub struct Args {
     /// Scenario file (RON) with a SLIP plant.
     #[arg(value_name = "FILE")]
     file: PathBuf,
-    /// Number of (state, goal) samples per setting.
+    /// Number of (state, goal) samples per setting (1 to 1,000,000).
     #[arg(long, default_value_t = 10_000)]
     samples: usize,
     /// Seed of the sampler (ChaCha8).
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// A solve counts as solved when its residual is at most this (m, m, m/s).
+    /// A solve counts as solved when its residual is at most this (m, m, m/s; finite, > 0).
     #[arg(long, default_value_t = 1e-6)]
     tolerance: f64,
-    /// Forward-speed bands of the banded SLIP limits (per energy level and band).
+    /// Forward-speed bands of the banded SLIP limits (per energy level and band; 1 to 100).
     #[arg(long, default_value_t = 5)]
     bands: usize,
     /// Shrinks the banded limits' `k` (in log scale, towards 1) and `theta` (towards 0) to this
     /// fraction of their derived width: the derived ranges are per control, and their box is
-    /// not inside the SLIP's joint reach (`1`: as derived).
+    /// not inside the SLIP's joint reach (`1`: as derived; in `(0, 1]`).
     #[arg(long, default_value_t = 1.0)]
     shrink: f64,
-    /// Shortest section of the banded SLIP limits, m.
+    /// Shortest section of the banded SLIP limits, m (finite, > 0, at most the scenario's
+    /// section length).
     #[arg(long, default_value_t = 0.01)]
     min_section: f64,
     /// Write the residual distributions (SVG) here; default `out/<scenario>-deadbeat.svg`.
@@ -168,12 +169,66 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
     sorted[((sorted.len() - 1) as f64 * q).round() as usize]
 }
 
+/// The most `--samples` per setting (each keeps its residual for the figure).
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// Every flag in its range, before any work: `--samples` from 1 to [`MAX_SAMPLES`], `--bands`
+/// from 1 to `hop_pipeline::MAX_BANDS`, `--tolerance` finite and > 0, `--shrink` finite in
+/// `(0, 1]`, `--min-section` finite and > 0 (and, once the scenario is read, at most its section
+/// length: [`check_min_section`]).
+fn check_args(args: &Args) -> anyhow::Result<()> {
+    if !(1..=MAX_SAMPLES).contains(&args.samples) {
+        bail!(
+            "--samples must be from 1 to {MAX_SAMPLES}, got {}",
+            args.samples
+        );
+    }
+    let max_bands = hop_pipeline::MAX_BANDS;
+    if !(1..=max_bands).contains(&args.bands) {
+        bail!("--bands must be from 1 to {max_bands}, got {}", args.bands);
+    }
+    if !(args.tolerance.is_finite() && args.tolerance > 0.0) {
+        bail!(
+            "--tolerance must be finite and > 0, got {}",
+            hop_scenario::sig(args.tolerance)
+        );
+    }
+    if !(args.shrink.is_finite() && args.shrink > 0.0 && args.shrink <= 1.0) {
+        bail!(
+            "--shrink must be finite, > 0 and <= 1, got {}",
+            hop_scenario::sig(args.shrink)
+        );
+    }
+    if !(args.min_section.is_finite() && args.min_section > 0.0) {
+        bail!(
+            "--min-section must be finite and > 0 (m), got {}",
+            hop_scenario::sig(args.min_section)
+        );
+    }
+    Ok(())
+}
+
+/// `--min-section` is at most the scenario's section length (the banded sections are between
+/// the two).
+fn check_min_section(min_section: f64, section_length: f64) -> anyhow::Result<()> {
+    if !(min_section <= section_length) {
+        bail!(
+            "--min-section {} is longer than the scenario's policies.section_length {} m",
+            hop_scenario::sig(min_section),
+            hop_scenario::sig(section_length)
+        );
+    }
+    Ok(())
+}
+
 /// Runs the measurement with both settings and prints the tables.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    check_args(args)?;
     let scenario = load_scenario(&args.file)?;
     let Plant::Slip(slip) = scenario.plant else {
         bail!("{}: the plant is not a SLIP", args.file.display());
     };
+    check_min_section(args.min_section, scenario.generation.section_length)?;
     let ball = scenario.generation.clone();
     let (derived, limits) = hop_pipeline::slip_generation(&scenario.params, &slip, &ball);
     crate::say!(
@@ -221,7 +276,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         &ball,
         args.bands,
         args.min_section,
-    );
+    )?;
     for b in &banded {
         let g = &b.generation;
         crate::say!(
@@ -238,7 +293,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             g.section_length
         );
     }
-    let f = args.shrink.clamp(0.0, 1.0);
+    // In (0, 1] (check_args).
+    let f = args.shrink;
     let banded: Vec<(GenerationParams, bool)> = banded
         .into_iter()
         .map(|b| {
@@ -263,30 +319,34 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
         if generations.len() > 1 {
             for ((g, _), (n, ok)) in generations.iter().zip(&m.by_generation) {
-                crate::say!(
-                    "  {}: {ok} of {n} solved ({:.1}%)",
-                    band(g),
-                    100.0 * *ok as f64 / (*n).max(1) as f64
-                );
+                if *n == 0 {
+                    crate::say!("  {}: no solves", band(g));
+                } else {
+                    crate::say!(
+                        "  {}: {ok} of {n} solved ({:.1}%)",
+                        band(g),
+                        100.0 * *ok as f64 / *n as f64
+                    );
+                }
             }
         }
         all.push((label, m.residuals.clone()));
         let mut sorted = m.residuals.clone();
         sorted.sort_by(f64::total_cmp);
         let n = sorted.len();
+        if n == 0 {
+            // No percentages of nothing: say why instead.
+            crate::say!(
+                "{label:<13} {:>8} {:>7}  no solves: all {} samples skipped (no policy with non-empty D and G_f, or no state and goal sampled in one)",
+                m.policies,
+                n,
+                m.skipped
+            );
+            continue;
+        }
         let solved = sorted.iter().filter(|&&r| r <= args.tolerance).count();
-        let frac = |c: usize| {
-            if n > 0 {
-                100.0 * c as f64 / n as f64
-            } else {
-                f64::NAN
-            }
-        };
-        let it_avg = if n > 0 {
-            m.iterations.iter().sum::<usize>() as f64 / n as f64
-        } else {
-            f64::NAN
-        };
+        let frac = |c: usize| 100.0 * c as f64 / n as f64;
+        let it_avg = m.iterations.iter().sum::<usize>() as f64 / n as f64;
         crate::say!(
             "{label:<13} {:>8} {:>7} {:>7.1}% {:>9.1e} {:>9.1e} {:>9.1e} {:>9.1e} {:>8.1}% {:>6.1} {:>6} {:>7} {:>9.0}",
             m.policies,
@@ -300,11 +360,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             it_avg,
             m.iterations.iter().max().copied().unwrap_or(0),
             m.skipped,
-            if n > 0 {
-                1e6 * m.seconds / n as f64
-            } else {
-                f64::NAN
-            },
+            1e6 * m.seconds / n as f64,
         );
         let bins = [1e-9, 1e-6, 1e-3, 1e-2, 0.05, 0.1, 0.2, f64::INFINITY];
         let mut line = format!("{:<13} residual histogram:", "");
@@ -342,4 +398,117 @@ fn band(g: &GenerationParams) -> String {
         "energy [{:.2}, {:.2}] speed [{:.2}, {:.2}]",
         g.energy_levels[0].lo, g.energy_levels[0].hi, g.forward_speed.lo, g.forward_speed.hi
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Debug, Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: Args,
+    }
+
+    /// The error of `slip-deadbeat FILE ARGS...`'s flag checks (no file is read).
+    fn checked(args: &[&str]) -> anyhow::Result<()> {
+        let cli = Cli::try_parse_from(["slip-deadbeat", "none.ron"].iter().chain(args))
+            .unwrap_or_else(|e| panic!("{e}"));
+        check_args(&cli.args)
+    }
+
+    fn refused(args: &[&str]) -> String {
+        match checked(args) {
+            Ok(()) => panic!("{args:?} accepted"),
+            Err(e) => format!("{e:#}"),
+        }
+    }
+
+    #[test]
+    fn the_defaults_are_accepted() {
+        assert!(checked(&[]).is_ok());
+        assert!(
+            checked(&[
+                "--samples",
+                "1",
+                "--bands",
+                "100",
+                "--shrink",
+                "1",
+                "--tolerance",
+                "1e-300",
+                "--min-section",
+                "1e-9",
+            ])
+            .is_ok()
+        );
+    }
+
+    #[test]
+    fn every_flag_out_of_range_is_refused_by_name() {
+        for (args, expected) in [
+            (
+                &["--samples", "0"][..],
+                "--samples must be from 1 to 1000000, got 0",
+            ),
+            (
+                &["--samples", "18446744073709551615"],
+                "--samples must be from 1 to 1000000, got 18446744073709551615",
+            ),
+            (&["--bands", "0"], "--bands must be from 1 to 100, got 0"),
+            (
+                &["--bands", "100000000"],
+                "--bands must be from 1 to 100, got 100000000",
+            ),
+            (
+                &["--tolerance", "NaN"],
+                "--tolerance must be finite and > 0, got NaN",
+            ),
+            (&["--tolerance", "0"], "--tolerance must be finite and > 0"),
+            (
+                &["--tolerance", "inf"],
+                "--tolerance must be finite and > 0",
+            ),
+            (
+                &["--shrink", "0"],
+                "--shrink must be finite, > 0 and <= 1, got 0.0",
+            ),
+            (
+                &["--shrink", "NaN"],
+                "--shrink must be finite, > 0 and <= 1, got NaN",
+            ),
+            (
+                &["--shrink", "1.5"],
+                "--shrink must be finite, > 0 and <= 1",
+            ),
+            (
+                &["--min-section", "NaN"],
+                "--min-section must be finite and > 0 (m), got NaN",
+            ),
+            (
+                &["--min-section", "0"],
+                "--min-section must be finite and > 0",
+            ),
+            (
+                &["--min-section", "inf"],
+                "--min-section must be finite and > 0",
+            ),
+        ] {
+            let e = refused(args);
+            assert!(e.contains(expected), "{args:?}: {e}");
+        }
+    }
+
+    #[test]
+    fn min_section_is_at_most_the_section_length() {
+        assert!(check_min_section(0.25, 0.25).is_ok());
+        let e = format!("{:#}", check_min_section(0.5, 0.25).unwrap_err());
+        assert!(
+            e.contains(
+                "--min-section 0.5 is longer than the scenario's policies.section_length 0.25 m"
+            ),
+            "{e}"
+        );
+    }
 }

@@ -67,6 +67,9 @@ pub enum Error {
     /// A sweep's description is meaningless (the message names the argument).
     #[error("sweep: {0}")]
     Sweep(String),
+    /// The banded SLIP limits' arguments are out of range (the message names the argument).
+    #[error("banded SLIP limits: {0}")]
+    Banded(String),
     /// A sensed map with a random height error could not be made: the error cannot be drawn, or
     /// the perturbed map is not a terrain. `field` is the scenario field of the error
     /// (`sensed_error`, `disturbances.sensed_height_error`), `value` its value as printed.
@@ -563,6 +566,10 @@ pub fn slip_generation(
     (generation, limits)
 }
 
+/// The most forward-speed bands [`slip_banded_generations`] takes (each band costs a reach table
+/// per energy level).
+pub const MAX_BANDS: usize = 100;
+
 /// One generation of [`slip_banded_generations`]: the policies of one energy level and one
 /// forward-speed band, with limits `U` derived from the SLIP hops of that band only.
 #[derive(Debug, Clone)]
@@ -584,14 +591,37 @@ pub struct BandedGeneration {
 /// goal of `G_f` must be reached from every touchdown of a section), at most `g`'s and at least
 /// `min_section`. For measuring the deadbeat (`xtask slip-deadbeat`); too many policies for
 /// the prepares graph.
+///
+/// # Errors
+///
+/// [`Error::Banded`] naming the argument when `bands` is not in `1..=`[`MAX_BANDS`], or
+/// `min_section` is not finite and positive, or longer than `g.section_length`.
 pub fn slip_banded_generations(
     params: &hop_dynamics::Params,
     slip: &hop_slip::SlipParams,
     g: &GenerationParams,
     bands: usize,
     min_section: f64,
-) -> Vec<BandedGeneration> {
-    let bands = bands.max(1);
+) -> Result<Vec<BandedGeneration>> {
+    if !(1..=MAX_BANDS).contains(&bands) {
+        return Err(Error::Banded(format!(
+            "bands = {bands}: must be from 1 to {MAX_BANDS}"
+        )));
+    }
+    if !(min_section.is_finite() && min_section > 0.0) {
+        return Err(Error::Banded(format!(
+            "min_section = {}: must be finite and > 0 (m)",
+            hop_scenario::sig(min_section)
+        )));
+    }
+    // Also false for a NaN section length: `clamp` below needs `min_section <= section_length`.
+    if !(min_section <= g.section_length) {
+        return Err(Error::Banded(format!(
+            "min_section = {}: longer than the section length {} m (policies.section_length)",
+            hop_scenario::sig(min_section),
+            hop_scenario::sig(g.section_length)
+        )));
+    }
     let top = g.forward_speed.hi.max(g.stop_speed);
     let first = (top / bands as f64).max(g.stop_speed).min(top);
     let edges: Vec<f64> = std::iter::once(0.0)
@@ -649,7 +679,7 @@ pub fn slip_banded_generations(
             });
         }
     }
-    out
+    Ok(out)
 }
 
 /// One seed of a study.

@@ -62,7 +62,7 @@ fn banded_limits_make_the_ball_goals_of_a_fast_band_slip_goals() {
         forward_speed: Interval::new(0.0, 1.5),
         ..GenerationParams::default()
     };
-    let banded = slip_banded_generations(&params, &slip, &ball, 3, 0.01);
+    let banded = slip_banded_generations(&params, &slip, &ball, 3, 0.01).unwrap();
     assert_eq!(banded.len(), 3);
     let inside = |a: Interval, b: Interval| a.lo >= b.lo - 1e-12 && a.hi <= b.hi + 1e-12;
     for (i, b) in banded.iter().enumerate() {

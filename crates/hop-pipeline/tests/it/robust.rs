@@ -1,12 +1,15 @@
 //! Bad input to the pipeline's calls is an error that names the argument or the scenario field,
 //! never a panic, an overflow or a silent fallback (fuzz audit of the command line).
 
-use hop_dynamics::Apex;
+use hop_dynamics::{Apex, Interval, Params};
 use hop_graph::GraphOptions;
 use hop_pipeline::{
-    Error, Knob, MAX_POINTS, MAX_TRIALS, SweepOptions, Vary, check_sweep, perturbed_sensed,
-    prepare, prepare_seeded, sensed_with_error, sweep, trial_start,
+    Error, Knob, MAX_BANDS, MAX_POINTS, MAX_TRIALS, SweepOptions, Vary, check_sweep,
+    perturbed_sensed, prepare, prepare_seeded, sensed_with_error, slip_banded_generations, sweep,
+    trial_start,
 };
+use hop_regions::GenerationParams;
+use hop_slip::SlipParams;
 use hop_terrain::Surface;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -278,6 +281,63 @@ fn vary_values_far_apart_are_the_values_asked_for() {
             .unwrap()
             .values,
         vec![0.0, 0.1, 0.2, 0.3]
+    );
+}
+
+/// `--min-section NaN` used to panic in `f64::clamp`; `--bands 100000000` ran for hours and
+/// `--bands 0` was silently one band.
+#[test]
+fn banded_generations_refuse_arguments_out_of_range() {
+    let params = Params::default();
+    let slip = SlipParams::default();
+    let ball = GenerationParams {
+        energy_levels: vec![Interval::new(0.2, 0.7)],
+        forward_speed: Interval::new(0.0, 1.5),
+        ..GenerationParams::default()
+    };
+    let refused = |bands: usize, min_section: f64| match slip_banded_generations(
+        &params,
+        &slip,
+        &ball,
+        bands,
+        min_section,
+    ) {
+        Ok(b) => panic!(
+            "bands {bands}, min_section {min_section}: {} generations",
+            b.len()
+        ),
+        Err(e) => {
+            assert!(matches!(e, Error::Banded(_)), "{e:?}");
+            e.to_string()
+        }
+    };
+    for m in [f64::NAN, 0.0, -0.01, f64::INFINITY] {
+        let e = refused(3, m);
+        assert!(
+            e.contains("min_section = ") && e.contains("finite and > 0"),
+            "{e}"
+        );
+    }
+    let e = refused(3, 2.0 * ball.section_length);
+    assert!(e.contains("longer than the section length"), "{e}");
+    for bands in [0, MAX_BANDS + 1, 100_000_000] {
+        let e = refused(bands, 0.01);
+        assert!(
+            e.contains(&format!("bands = {bands}: must be from 1 to {MAX_BANDS}")),
+            "{e}"
+        );
+    }
+    // A NaN section length in the parameters: an error, not clamp's panic.
+    let nan = GenerationParams {
+        section_length: f64::NAN,
+        ..ball.clone()
+    };
+    assert!(slip_banded_generations(&params, &slip, &nan, 1, 0.01).is_err());
+    assert_eq!(
+        slip_banded_generations(&params, &slip, &ball, 1, ball.section_length)
+            .unwrap()
+            .len(),
+        1
     );
 }
 
