@@ -20,7 +20,7 @@ pub struct Args {
     /// Scenario file (RON); its disturbances are used with every seed.
     #[arg(value_name = "FILE")]
     file: PathBuf,
-    /// Number of seeds.
+    /// Number of seeds (at least 1; the last, first + N - 1, at most 2^64 - 1).
     #[arg(long, default_value_t = 40)]
     seeds: u64,
     /// First seed.
@@ -38,6 +38,7 @@ pub struct Args {
 
 /// Plans once, then runs the reactive and open-loop controllers for every seed.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    check_seeds(args.first_seed, args.seeds)?;
     let scenario = load_scenario(&args.file)?;
     check_study_steps(&scenario, args.seeds)?;
     // A new map per seed (and, with --new-terrain, a new terrain) needs a plan per seed.
@@ -56,7 +57,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let prepared = prepare(scenario, &GraphOptions::default(), &|| bar.inc(1));
     bar.finish_and_clear();
     let prepared = prepared.with_context(|| format!("scenario {}", args.file.display()))?;
-    let runs = prepared.study(args.first_seed, args.seeds);
+    let runs = prepared.study(args.first_seed, args.seeds)?;
     crate::say!(
         "scenario {}: {} seeds from {}",
         prepared.scenario.name,
@@ -145,6 +146,22 @@ fn write_study_figure(
         .clone()
         .unwrap_or_else(|| default_output(&args.file, "-study.svg"));
     write_file(&path, &run_figure(&figure)?, "figure")?;
+    Ok(())
+}
+
+/// `--seeds` and `--first-seed`: at least one seed, and every seed `first_seed ..= first_seed +
+/// seeds - 1` a `u64` (a study must run the seeds its header says).
+fn check_seeds(first_seed: u64, seeds: u64) -> anyhow::Result<()> {
+    if seeds == 0 {
+        anyhow::bail!("--seeds must be at least 1, got 0");
+    }
+    if first_seed.checked_add(seeds - 1).is_none() {
+        anyhow::bail!(
+            "--first-seed {first_seed} with --seeds {seeds}: the last seed, {first_seed} + {seeds} - 1, is past the largest seed {} (from this first seed, --seeds {} at most)",
+            u64::MAX,
+            u64::MAX - first_seed + 1
+        );
+    }
     Ok(())
 }
 
@@ -259,7 +276,7 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
     let mut drawn: Vec<Drawn> = Vec::new();
     // The first seed's model and scenario, for the figure.
     let mut first: Option<(hop_regions::Model, hop_scenario::Scenario)> = None;
-    for seed in args.first_seed..args.first_seed.saturating_add(args.seeds) {
+    for seed in hop_pipeline::study_seeds(args.first_seed, args.seeds)? {
         // This seed's scenario (its own terrain with --new-terrain), prepared.
         let prepared = (|| -> anyhow::Result<hop_pipeline::Prepared> {
             let scenario = match &def {
@@ -408,4 +425,30 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
         write_study_figure(args, model, s, &s.actual, &title, trajectories)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_study_runs_at_least_one_seed() {
+        let e = format!("{:#}", check_seeds(1, 0).unwrap_err());
+        assert!(e.contains("--seeds must be at least 1"), "{e}");
+        assert!(check_seeds(1, 1).is_ok());
+    }
+
+    #[test]
+    fn every_seed_of_a_study_is_a_u64() {
+        for (first, seeds) in [(u64::MAX, 3), (u64::MAX - 1, 3), (u64::MAX, 2)] {
+            let e = format!("{:#}", check_seeds(first, seeds).unwrap_err());
+            assert!(
+                e.contains(&format!("--first-seed {first} with --seeds {seeds}")),
+                "{e}"
+            );
+        }
+        assert!(check_seeds(u64::MAX, 1).is_ok());
+        assert!(check_seeds(u64::MAX - 2, 3).is_ok());
+        assert!(check_seeds(0, u64::MAX).is_ok());
+    }
 }

@@ -67,6 +67,9 @@ pub enum Error {
     /// A sweep's description is meaningless (the message names the argument).
     #[error("sweep: {0}")]
     Sweep(String),
+    /// A study's seeds are meaningless (the message names the argument).
+    #[error("study: {0}")]
+    Study(String),
     /// The banded SLIP limits' arguments are out of range (the message names the argument).
     #[error("banded SLIP limits: {0}")]
     Banded(String),
@@ -481,10 +484,16 @@ impl Prepared {
 
     /// A Monte Carlo study: the reactive and open-loop runs under the scenario's disturbances with
     /// the seeds `first_seed .. first_seed + count`, each run independent of the others.
-    pub fn study(&self, first_seed: u64, count: u64) -> Vec<StudyRun> {
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Study`] when the last seed, `first_seed + count - 1`, is past `u64::MAX` (the
+    /// study would otherwise run fewer seeds than asked).
+    pub fn study(&self, first_seed: u64, count: u64) -> Result<Vec<StudyRun>> {
+        let seeds = study_seeds(first_seed, count)?;
         let s = &self.scenario;
         let plan = OpenPlan::of(&self.ideal_run());
-        (first_seed..first_seed.saturating_add(count))
+        Ok(seeds
             .map(|seed| {
                 let disturbances = Disturbances {
                     seed,
@@ -498,8 +507,25 @@ impl Prepared {
                     open_loop,
                 }
             })
-            .collect()
+            .collect())
     }
+}
+
+/// The seeds of a study of `count` seeds from `first_seed`, every one of them: an error naming
+/// both when the last, `first_seed + count - 1`, is past `u64::MAX`. Empty when `count` is 0.
+pub fn study_seeds(first_seed: u64, count: u64) -> Result<std::ops::RangeInclusive<u64>> {
+    if count == 0 {
+        // Empty: its start is past its end.
+        return Ok(std::ops::RangeInclusive::new(1, 0));
+    }
+    let last = first_seed.checked_add(count - 1).ok_or_else(|| {
+        Error::Study(format!(
+            "{count} seeds from first seed {first_seed} go past the largest seed {} \
+             (the last would be {first_seed} + {count} - 1)",
+            u64::MAX
+        ))
+    })?;
+    Ok(first_seed..=last)
 }
 
 /// The open-loop plan: the controls the ideal run applied, in order.

@@ -182,7 +182,7 @@ fn robust_scenario_reactive_survives_every_seed_open_loop_none() {
     let scenario =
         hop_scenario::load("robust.ron", &std::fs::read_to_string(path).unwrap()).unwrap();
     let prepared = prepare(scenario, &GraphOptions::default(), &|| {}).unwrap();
-    let runs = prepared.study(1, 40);
+    let runs = prepared.study(1, 40).unwrap();
     for r in &runs {
         assert_eq!(
             r.reactive.outcome,

@@ -4,9 +4,9 @@
 use hop_dynamics::{Apex, Interval, Params};
 use hop_graph::GraphOptions;
 use hop_pipeline::{
-    Error, Knob, MAX_BANDS, MAX_POINTS, MAX_TRIALS, SweepOptions, Vary, check_sweep,
-    perturbed_sensed, prepare, prepare_seeded, sensed_with_error, slip_banded_generations, sweep,
-    trial_start,
+    Error, Knob, MAX_BANDS, MAX_POINTS, MAX_TRIALS, Prepared, SweepOptions, Vary, check_sweep,
+    perturbed_sensed, prepare, prepare_seeded, sensed_with_error, slip_banded_generations,
+    study_seeds, sweep, trial_start,
 };
 use hop_regions::GenerationParams;
 use hop_slip::SlipParams;
@@ -339,6 +339,29 @@ fn banded_generations_refuse_arguments_out_of_range() {
             .len(),
         1
     );
+}
+
+/// `--first-seed 18446744073709551614 --seeds 3` used to run one seed silently.
+#[test]
+fn a_study_past_the_last_seed_is_an_error() {
+    assert_eq!(study_seeds(5, 3).unwrap(), 5..=7);
+    assert_eq!(study_seeds(u64::MAX, 1).unwrap(), u64::MAX..=u64::MAX);
+    assert_eq!(study_seeds(0, 0).unwrap().count(), 0);
+    assert_eq!(study_seeds(1, u64::MAX).unwrap(), 1..=u64::MAX);
+    for (first, count) in [(u64::MAX, 3), (u64::MAX - 1, 3), (2, u64::MAX)] {
+        let e = study_seeds(first, count).unwrap_err();
+        assert!(matches!(e, Error::Study(_)), "{e:?}");
+        assert!(
+            e.to_string()
+                .contains(&format!("{count} seeds from first seed {first} go past")),
+            "{e}"
+        );
+    }
+    let prepared = Prepared::new(small()).unwrap();
+    assert!(prepared.study(u64::MAX - 1, 3).is_err());
+    let runs = prepared.study(u64::MAX - 1, 2).unwrap();
+    let seeds: Vec<u64> = runs.iter().map(|r| r.seed).collect();
+    assert_eq!(seeds, [u64::MAX - 1, u64::MAX]);
 }
 
 /// `sensed_error: 1e308`: the perturbed map is not a terrain (heights overflow). It used to fall
