@@ -14,7 +14,7 @@ pub struct Args {
     /// Scenario file (RON).
     #[arg(value_name = "FILE")]
     file: PathBuf,
-    /// Apex speed of the single cross section (Fig. 5), m/s.
+    /// Apex speed of the single cross section (Fig. 5), m/s (finite).
     #[arg(long, default_value_t = 1.0)]
     speed: f64,
     /// Apex speeds of the small multiples (Figs. 4 and 6), m/s, comma separated.
@@ -29,8 +29,29 @@ pub struct Args {
     out: PathBuf,
 }
 
+/// `--speed` and `--speeds`: finite speeds (their number is `hop_report::coverage_figures`'s
+/// to check).
+fn check_speeds(speed: f64, speeds: &[f64]) -> anyhow::Result<()> {
+    if !speed.is_finite() {
+        anyhow::bail!(
+            "--speed must be a finite apex speed (m/s), got {}",
+            hop_scenario::sig(speed)
+        );
+    }
+    if let Some(s) = speeds.iter().find(|s| !s.is_finite()) {
+        anyhow::bail!(
+            "--speeds must be finite apex speeds (m/s), got {}",
+            hop_scenario::sig(*s)
+        );
+    }
+    Ok(())
+}
+
 /// Draws the union of domains and of goal sets, prints the covered areas.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    if !args.report {
+        check_speeds(args.speed, &args.speeds)?;
+    }
     let scenario = load_scenario(&args.file)?;
     if args.report {
         return report(scenario);
@@ -134,4 +155,22 @@ fn report(scenario: hop_scenario::Scenario) -> anyhow::Result<()> {
         pct(in_global)
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn speeds_that_are_not_finite_are_refused_by_flag() {
+        let e = format!("{:#}", check_speeds(f64::NAN, &[1.0]).unwrap_err());
+        assert!(e.contains("--speed must be a finite apex speed"), "{e}");
+        assert!(e.contains("got NaN"), "{e}");
+        let e = format!(
+            "{:#}",
+            check_speeds(1.0, &[0.0, f64::INFINITY]).unwrap_err()
+        );
+        assert!(e.contains("--speeds must be finite apex speeds"), "{e}");
+        assert!(check_speeds(1.0, &[-2.0, -1.0, 0.0, 1.0, 2.0]).is_ok());
+    }
 }
