@@ -301,3 +301,142 @@ fn check_and_run_refuse_every_invalid_file_alike() {
         assert_eq!(check_lines, run_lines, "{f}");
     }
 }
+
+/// Flags out of range and a sensed-map error too wide to draw: a clean exit with an error naming
+/// the flag or the field, before any work (these used to panic, hang or print `NaN%`).
+#[test]
+fn bad_flags_and_undrawable_map_errors_exit_cleanly_naming_them() {
+    let dir = scratch("bad-flags");
+    let wide = dir.join("wide.ron");
+    std::fs::write(
+        &wide,
+        small_scenario(
+            r#""wide""#,
+            r#""""#,
+            "disturbances: (sensed_height_error: 1e308),",
+        ),
+    )
+    .unwrap();
+    let wide = wide.to_str().unwrap();
+    let out = dir.join("out");
+    let out = out.to_str().unwrap();
+    let figure = dir.join("figure.svg");
+    let figure = figure.to_str().unwrap();
+    for (args, expected) in [
+        (
+            vec![
+                "sweep",
+                "scenarios/fig7.ron",
+                "--trials",
+                "2",
+                "--start-spread",
+                "1e308,0,0",
+                "--out",
+                out,
+            ],
+            "--start-spread",
+        ),
+        (
+            vec![
+                "sweep",
+                "scenarios/fig7.ron",
+                "--trials",
+                "18446744073709551615",
+                "--vary",
+                "disturbances.wind.constant=0:1:2",
+                "--out",
+                out,
+            ],
+            "--trials must be from 1 to 1000000",
+        ),
+        (
+            vec![
+                "sweep",
+                "scenarios/fig7.ron",
+                "--vary",
+                "disturbances.wind.constant=0:1:2",
+                "--vary",
+                "disturbances.wind.constant=0:1:3",
+                "--out",
+                out,
+            ],
+            "disturbances.wind.constant is varied twice",
+        ),
+        (
+            vec![
+                "slip-deadbeat",
+                "scenarios/fig9-slip.ron",
+                "--min-section",
+                "NaN",
+                "--figure",
+                figure,
+            ],
+            "--min-section",
+        ),
+        (
+            vec![
+                "slip-deadbeat",
+                "scenarios/fig9-slip.ron",
+                "--samples",
+                "0",
+                "--figure",
+                figure,
+            ],
+            "--samples",
+        ),
+        (
+            vec![
+                "study",
+                "scenarios/fig7.ron",
+                "--seeds",
+                "0",
+                "--figure",
+                figure,
+            ],
+            "--seeds must be at least 1",
+        ),
+        (
+            vec![
+                "study",
+                "scenarios/fig7.ron",
+                "--first-seed",
+                "18446744073709551614",
+                "--seeds",
+                "3",
+                "--figure",
+                figure,
+            ],
+            "--first-seed 18446744073709551614 with --seeds 3",
+        ),
+        (
+            vec![
+                "coverage",
+                "scenarios/fig7.ron",
+                "--speed",
+                "NaN",
+                "--out",
+                out,
+            ],
+            "--speed",
+        ),
+        (
+            vec!["run", wide, "--figure", figure],
+            "disturbances.sensed_height_error",
+        ),
+        (
+            vec!["study", wide, "--seeds", "3", "--figure", figure],
+            "disturbances.sensed_height_error",
+        ),
+    ] {
+        let o = xtask(&args);
+        let t = text(&o);
+        assert!(!o.status.success(), "{args:?}: {t}");
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {t}");
+        assert!(!t.contains("panicked"), "{args:?}: {t}");
+        assert!(t.contains(expected), "{args:?}: {t}");
+    }
+    assert!(
+        !Path::new(figure).exists(),
+        "no figure for a refused command"
+    );
+}
