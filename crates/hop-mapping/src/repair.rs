@@ -10,7 +10,8 @@
 //! arc with heights above the section's virtual surface). So after a change, with `(span, h_max)`
 //! the stretches where the terrain differs and the higher of the old and new heights there:
 //! ```text
-//! regenerate p  <=>  p's section is new (span, height or flat ground changed)
+//! regenerate p  <=>  p's section is new (span or height changed, or its touchdown range: a
+//!                    flat-ground end moved onto or off its end)
 //!                    or some changed span meets p's reach with h_max > p's ground height
 //! ```
 //! where a leaving policy that has no goal under `shift_sign: Needed` (its travel-signed shift
@@ -242,8 +243,8 @@ enum Slot<'a> {
         old_section: &'a Section,
         policy: Policy,
     },
-    /// Generated again; with the old policy renumbered onto the new section when its
-    /// touchdown range is the same (its sides may come out as before).
+    /// Generated again; with the old policy renumbered onto the new section (its sides may come
+    /// out as before; its domain side counts as the same only if its touchdown range is).
     Fresh {
         policy: Policy,
         previous: Option<(usize, &'a Section, Box<Policy>)>,

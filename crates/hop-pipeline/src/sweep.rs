@@ -189,9 +189,10 @@ impl Vary {
                 let t = i as Real / (steps - 1) as Real;
                 let span = to - from;
                 // Between FROM and TO, and finite when they are: TO - FROM overflows only when
-                // they are far apart, then each end is weighted on its own.
+                // they are far apart, then each end is weighted on its own. (The finite case in
+                // the order of the earlier releases, so that their grids' values stay the same.)
                 let v = if span.is_finite() {
-                    from + span * t
+                    from + span * i as Real / (steps - 1) as Real
                 } else {
                     from * (1.0 - t) + to * t
                 };

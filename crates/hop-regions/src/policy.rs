@@ -465,7 +465,9 @@ impl Policy {
 
     /// The rest of `x in G_f` beside [`Policy::goal_velocity_contains`]: `x` finite, its liftoff
     /// point in the liftoff range, the stance shift and the rising arc free, so that
-    /// `goal_contains(x) == goal_velocity_contains(x.yd, x.z) && goal_position_contains(x)`.
+    /// `goal_contains(x) == goal_velocity_contains(x.yd, x.z) && goal_position_contains(x)`
+    /// (except for `yd*` within `BOUND_SLACK` outside the outgoing range, which only
+    /// `goal_contains` holds).
     pub fn goal_position_contains(&self, model: &Model, x: &Apex) -> bool {
         if !x.is_finite() {
             return false;

@@ -938,13 +938,15 @@ fn planner_goal_checks(
 fn disturbances(c: &mut Checker, def: &ScenarioDef) {
     let d = &def.disturbances;
     let w = d.wind;
-    let wind_max = magnitude::WIND_PER_KG * def.model.mass.abs();
-    c.within(
-        "disturbances.wind.constant",
-        w.constant,
-        wind_max,
-        "N (1000 N per kg of model.mass)",
-    );
+    // Bounded per kg of a valid mass (an invalid one is its own problem).
+    let mass = def.model.mass;
+    let wind_max = if mass.is_finite() && mass > 0.0 {
+        magnitude::WIND_PER_KG * mass
+    } else {
+        Real::INFINITY
+    };
+    let unit = "N (1000 N per kg of model.mass)";
+    c.within("disturbances.wind.constant", w.constant, wind_max, unit);
     let amplitude_ok = c.non_negative(
         "disturbances.wind.gust_amplitude",
         w.gust_amplitude,
@@ -953,7 +955,7 @@ fn disturbances(c: &mut Checker, def: &ScenarioDef) {
         "disturbances.wind.gust_amplitude",
         w.gust_amplitude,
         wind_max,
-        "N (1000 N per kg of model.mass)",
+        unit,
     );
     if let Some(r) = c.range("disturbances.wind.gust_period", w.gust_period) {
         if r.lo <= 0.0 {

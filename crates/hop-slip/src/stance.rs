@@ -168,10 +168,12 @@ enum Event {
 const MAX_STANCE_PERIODS: Real = 50.0;
 /// Steps per half period at the stiffer of the two stiffnesses.
 const STEPS_PER_HALF_PERIOD: Real = 40.0;
-/// Most integration steps of one stance (accepted and rejected): a stance within the time budget
-/// takes at most `MAX_STANCE_PERIODS x STEPS_PER_HALF_PERIOD x sqrt(K_stiff / K_soft)` accepted
-/// steps, 5,657 with the default limits; beyond this the stance ends as stalled, whatever the
-/// stiffnesses a caller passes.
+/// Most integration steps of one stance (accepted and rejected); beyond it the stance ends as
+/// stalled, whatever the stiffnesses a caller passes. The time budget alone allows up to
+/// `MAX_STANCE_PERIODS x STEPS_PER_HALF_PERIOD x sqrt(K_stiff / K_soft)` accepted steps, 5,657
+/// with the default limits; a real stance ends within a few half periods, so the cap binds only
+/// on stances that last over about a tenth of the budget at the widest limits validation
+/// accepts.
 pub const MAX_STANCE_STEPS: usize = 200_000;
 
 /// Integrates the stance from a touchdown with body velocity `velocity` and the foot at `foot`.
