@@ -11,7 +11,7 @@
 use hop_dynamics::{Apex, Real};
 use hop_executive::{Executive, OpenLoop};
 use hop_graph::GraphOptions;
-use hop_scenario::Scenario;
+use hop_scenario::{Scenario, magnitude};
 use hop_sim::{CrashCause, Disturbances, Outcome, Run, simulate};
 use hop_terrain::{PieceSpec, Surface, Terrain};
 use rand::SeedableRng;
@@ -115,9 +115,23 @@ impl Knob {
                 self.path(),
                 hop_scenario::sig(value)
             ))
+        } else if !self.is_wind() && value > magnitude::ERROR {
+            // The scenario's own bound (`hop_scenario::magnitude`); the wind's is per kg of
+            // the hopper, checked by `sweep` with the scenario.
+            Some(format!(
+                "{} must be at most {} (as in a scenario), got {}",
+                self.path(),
+                hop_scenario::sig(magnitude::ERROR),
+                hop_scenario::sig(value)
+            ))
         } else {
             None
         }
+    }
+
+    /// A wind knob (bounded per kg of the hopper).
+    fn is_wind(self) -> bool {
+        matches!(self, Knob::WindConstant | Knob::GustAmplitude)
     }
 
     /// The scenario quantities the knob sets, one bit each (`Noise` sets three).
@@ -587,6 +601,18 @@ pub fn sweep(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Sweep> {
     check_sweep(varies, options)?;
+    let wind_max = magnitude::WIND_PER_KG * scenario.params.mass();
+    for v in varies.iter().filter(|v| v.knob.is_wind()) {
+        if let Some(x) = v.values.iter().find(|x| x.abs() > wind_max) {
+            return Err(Error::Sweep(format!(
+                "--vary {}: must be at most {} N in magnitude (1000 N per kg of model.mass, as \
+                 in a scenario), got {}",
+                v.knob.path(),
+                hop_scenario::sig(wind_max),
+                hop_scenario::sig(*x)
+            )));
+        }
+    }
     // The grid, the last quantity varying fastest.
     let mut grid: Vec<Vec<Real>> = vec![Vec::new()];
     for v in varies {

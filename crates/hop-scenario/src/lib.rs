@@ -34,4 +34,4 @@ pub use format::{SIGNIFICANT_DIGITS, sig};
 pub use rules::{Limits, THETA_SLACK, WorkEstimate};
 pub use scenario::{ControllerKind, Scenario, SensingConfig, expand_generator, load, parse};
 pub use schema::LimitsDef;
-pub use validate::MAX_HOPS;
+pub use validate::{MAX_GAIN, MAX_HOPS, magnitude};

@@ -121,11 +121,21 @@ fn a_sensed_height_error_too_wide_to_draw_is_an_error_naming_the_field() {
     };
     let e = sweep_error(&scenario, &[], &options);
     assert!(e.contains("disturbances.sensed_height_error"), "{e}");
-    // ... also when the sweep varies it there.
-    let varies = [Vary::parse("disturbances.sensed_height_error=0:1e308:2").unwrap()];
+    // ... also when the sweep varies it there: refused by the scenario's bound.
+    let e = Vary::parse("disturbances.sensed_height_error=0:1e308:2")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains(
+            "disturbances.sensed_height_error must be at most 100.0 (as in a scenario), got 1e308"
+        ),
+        "{e}"
+    );
+    // And a wind beyond a scenario's bound (1000 N per kg), which printed `inf` positions.
+    let varies = [Vary::parse("disturbances.wind.constant=0:1e308:2").unwrap()];
     let e = sweep_error(&small(), &varies, &options);
     assert!(
-        e.contains("disturbances.sensed_height_error = 1e308"),
+        e.contains("disturbances.wind.constant: must be at most 1000.0 N in magnitude"),
         "{e}"
     );
     for bad in [f64::NAN, -0.1, f64::INFINITY] {
