@@ -440,15 +440,20 @@ impl Policy {
             return false;
         }
         let surface = model.surface();
-        self.stance_shift_is_free(surface, liftoff_y)
-            && surface.arc_clears(
-                x.y,
-                x.z,
-                -x.yd,
-                self.surface_height,
-                model.gravity(),
-                CORNER_MARGIN,
-            )
+        self.stance_shift_is_free(surface, liftoff_y) && self.ascent_is_free(model, x)
+    }
+
+    /// The ascent to the goal apex `x` keeps [`CORNER_MARGIN`] from every piece higher than the
+    /// virtual surface (`G_f`'s free-space test of the rising arc).
+    fn ascent_is_free(&self, model: &Model, x: &Apex) -> bool {
+        model.surface().arc_clears(
+            x.y,
+            x.z,
+            -x.yd,
+            self.surface_height,
+            model.gravity(),
+            CORNER_MARGIN,
+        )
     }
 
     /// The part of `x in G_f` that depends on the goal's speed and height only: `yd*` in the
@@ -480,14 +485,7 @@ impl Policy {
         let surface = model.surface();
         self.liftoff.contains(liftoff_y)
             && self.stance_shift_is_free(surface, liftoff_y)
-            && surface.arc_clears(
-                x.y,
-                x.z,
-                -x.yd,
-                self.surface_height,
-                model.gravity(),
-                CORNER_MARGIN,
-            )
+            && self.ascent_is_free(model, x)
     }
 
     /// A signed margin of the velocity part of `G_f` at the liftoff velocity `v' = (yd*, s)`:
