@@ -53,15 +53,21 @@ fn solved_fraction(g: &GenerationParams, n: usize) -> f64 {
     solved as f64 / solves as f64
 }
 
+/// The ball's generation with one low energy level and forward speeds up to 1.5 m/s: three
+/// speed bands of 0.5 m/s (also for the robustness tests of the banded limits).
+pub(crate) fn low_and_slow() -> GenerationParams {
+    GenerationParams {
+        energy_levels: vec![Interval::new(0.2, 0.7)],
+        forward_speed: Interval::new(0.0, 1.5),
+        ..GenerationParams::default()
+    }
+}
+
 #[test]
 fn banded_limits_make_the_ball_goals_of_a_fast_band_slip_goals() {
     let params = Params::default();
     let slip = SlipParams::default();
-    let ball = GenerationParams {
-        energy_levels: vec![Interval::new(0.2, 0.7)],
-        forward_speed: Interval::new(0.0, 1.5),
-        ..GenerationParams::default()
-    };
+    let ball = low_and_slow();
     let banded = slip_banded_generations(&params, &slip, &ball, 3, 0.01).unwrap();
     assert_eq!(banded.len(), 3);
     let inside = |a: Interval, b: Interval| a.lo >= b.lo - 1e-12 && a.hi <= b.hi + 1e-12;

@@ -460,7 +460,8 @@ mod sweeps {
         max_hops: 30,
     )"#;
 
-    fn small() -> hop_scenario::Scenario {
+    /// The short course, loaded (also for the robustness tests of the sweep).
+    pub(crate) fn small() -> hop_scenario::Scenario {
         hop_scenario::load("small", SMALL).unwrap()
     }
 

@@ -1,7 +1,7 @@
 //! Bad input to the pipeline's calls is an error that names the argument or the scenario field,
 //! never a panic, an overflow or a silent fallback (fuzz audit of the command line).
 
-use hop_dynamics::{Apex, Interval, Params};
+use hop_dynamics::{Apex, Params};
 use hop_graph::GraphOptions;
 use hop_pipeline::{
     Error, Knob, MAX_BANDS, MAX_POINTS, MAX_TRIALS, Prepared, SweepOptions, Vary, check_sweep,
@@ -14,26 +14,7 @@ use hop_terrain::Surface;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// A short course (a step up and a hole) that plans in well under a second.
-const SMALL: &str = r#"Scenario(
-    name: "small",
-    model: (mass: 1.0, gravity: 9.81, leg_length: 0.4),
-    terrain: [
-        Ground(start: 0.0, end: 1.0, height: 0.0),
-        Ground(start: 1.0, end: 2.0, height: 0.2),
-        Hole(start: 2.0, end: 2.5, floor: -1.0),
-        Ground(start: 2.5, end: 3.5, height: 0.0),
-    ],
-    policies: (section_length: 0.5),
-    start: (y: 0.3, z: 1.1, yd: 0.0),
-    goal: (y: 3.0, z: 0.7, yd: 0.0),
-    disturbances: (seed: 5, wind: (constant: 0.05)),
-    max_hops: 30,
-)"#;
-
-fn small() -> hop_scenario::Scenario {
-    hop_scenario::load("small", SMALL).unwrap()
-}
+use crate::sweeps::small;
 
 fn sweep_error(
     scenario: &hop_scenario::Scenario,
@@ -300,11 +281,7 @@ fn vary_values_far_apart_are_the_values_asked_for() {
 fn banded_generations_refuse_arguments_out_of_range() {
     let params = Params::default();
     let slip = SlipParams::default();
-    let ball = GenerationParams {
-        energy_levels: vec![Interval::new(0.2, 0.7)],
-        forward_speed: Interval::new(0.0, 1.5),
-        ..GenerationParams::default()
-    };
+    let ball = crate::banded::low_and_slow();
     let refused = |bands: usize, min_section: f64| match slip_banded_generations(
         &params,
         &slip,
