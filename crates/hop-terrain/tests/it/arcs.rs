@@ -347,10 +347,13 @@ fn arcs_ending_exactly_on_an_edge() {
 
 /// A window answers `arc_is_free` exactly as the whole terrain does, for arcs inside it (searched
 /// over its pieces), across it and outside it (searched over the whole map), on random terrains.
+/// A window answers every arc as the whole terrain, with and without a margin; a margin of 0 is
+/// `arc_is_free`, and a wider margin refuses more arcs, never fewer.
 #[test]
 fn a_window_answers_arcs_as_the_terrain() {
     let mut rng = crate::common::Rng::new(41);
     let mut inside = 0;
+    let (mut refused_by_margin, mut cases) = (0, 0);
     for _ in 0..40 {
         let t = crate::common::random_terrain(&mut rng);
         let (lo_map, hi_map) = t.extent();
@@ -373,37 +376,8 @@ fn a_window_answers_arcs_as_the_terrain() {
                     want,
                     "{y} {z} {yd} {z_end}"
                 );
-                let y_end = y + yd * (2.0 * (z - z_end) / G).sqrt();
-                inside += usize::from(a <= y.min(y_end) && y.max(y_end) <= b);
-            }
-        }
-    }
-    assert!(inside > 1000, "{inside} arcs inside their windows");
-}
-
-#[test]
-fn a_margin_of_zero_is_arc_is_free_and_windows_agree_at_every_margin() {
-    let mut rng = crate::common::Rng::new(43);
-    let (mut refused_by_margin, mut cases) = (0, 0);
-    for _ in 0..40 {
-        let t = crate::common::random_terrain(&mut rng);
-        let (lo_map, hi_map) = t.extent();
-        for _ in 0..20 {
-            let a = rng.range(lo_map - 1.0, hi_map + 1.0);
-            let b = a + rng.range(0.0, 3.0);
-            let window = t.window(a, b);
-            for _ in 0..50 {
-                let y = rng.range(a - 0.5, b + 0.5);
-                let z_end = rng.range(-1.0, 2.0);
-                let z = z_end + rng.range(0.0, 2.0);
-                let yd = if rng.chance(0.05) {
-                    0.0
-                } else {
-                    rng.range(-3.0, 3.0)
-                };
-                let free = t.arc_is_free(y, z, yd, z_end, G);
-                assert_eq!(t.arc_clears(y, z, yd, z_end, G, 0.0), free);
-                let mut previous = free;
+                assert_eq!(t.arc_clears(y, z, yd, z_end, G, 0.0), want);
+                let mut previous = want;
                 for margin in [1e-9, 1e-3, 0.1] {
                     let clears = t.arc_clears(y, z, yd, z_end, G, margin);
                     assert_eq!(
@@ -411,15 +385,17 @@ fn a_margin_of_zero_is_arc_is_free_and_windows_agree_at_every_margin() {
                         clears,
                         "{y} {z} {yd} {z_end} {margin}"
                     );
-                    // A wider margin refuses more arcs, never fewer.
                     assert!(!clears || previous, "{y} {z} {yd} {z_end} {margin}");
                     refused_by_margin += usize::from(previous && !clears);
                     previous = clears;
                     cases += 1;
                 }
+                let y_end = y + yd * (2.0 * (z - z_end) / G).sqrt();
+                inside += usize::from(a <= y.min(y_end) && y.max(y_end) <= b);
             }
         }
     }
+    assert!(inside > 1000, "{inside} arcs inside their windows");
     assert!(refused_by_margin > 100, "{refused_by_margin} of {cases}");
 }
 
