@@ -24,6 +24,7 @@
 
 use std::time::Instant;
 
+use crate::common::on_two_workers;
 use hop_dynamics::{Apex, Control, Interval, Vector2};
 use hop_regions::{EDGE_MARGIN, Generated, GenerationParams, Kind, Model, Policy, generate};
 use hop_sim::{Command, Disturbances, FnController, Outcome, SimConfig, Tolerance, simulate};
@@ -412,25 +413,8 @@ fn boundaries_of_every_fig7_policy_are_sound() {
     let expected = sections * Kind::ALL.len() * params.energy_levels.len();
     assert!(generated.skipped.is_empty(), "{:?}", generated.skipped);
     assert_eq!(policies.len(), expected, "policies of fig7");
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let tallies: Vec<(usize, Tally)> = std::thread::scope(|s| {
-        let workers: Vec<_> = (0..2)
-            .map(|_| {
-                s.spawn(|| {
-                    let mut out = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        let Some(p) = policies.get(i) else { break out };
-                        out.push((i, check_policy(&terrain, &model, p)));
-                    }
-                })
-            })
-            .collect();
-        workers
-            .into_iter()
-            .flat_map(|w| w.join().unwrap())
-            .collect()
-    });
+    let tallies: Vec<(usize, Tally)> =
+        on_two_workers(policies, |p| check_policy(&terrain, &model, p));
     let sum = |f: fn(&Tally) -> usize| tallies.iter().map(|(_, t)| f(t)).sum::<usize>();
     let (states, goals, simulated, violations, at_edge, near_edge) = (
         sum(|t| t.states),
@@ -583,25 +567,10 @@ fn bisected_boundaries_of_every_fig7_policy_are_sound() {
         }
         (hops, violations)
     };
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let results: Vec<(usize, Vec<String>)> = std::thread::scope(|s| {
-        let workers: Vec<_> = (0..2)
-            .map(|_| {
-                s.spawn(|| {
-                    let mut out = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        let Some(p) = policies.get(i) else { break out };
-                        out.push(check(p));
-                    }
-                })
-            })
-            .collect();
-        workers
-            .into_iter()
-            .flat_map(|w| w.join().unwrap())
-            .collect()
-    });
+    let results: Vec<(usize, Vec<String>)> = on_two_workers(policies, |p| check(p))
+        .into_iter()
+        .map(|(_, r)| r)
+        .collect();
     let hops: usize = results.iter().map(|(n, _)| n).sum();
     let violations: Vec<&String> = results.iter().flat_map(|(_, v)| v).collect();
     println!(

@@ -90,3 +90,31 @@ pub fn truly_in_domain(model: &Model, p: &Policy, x: &Apex) -> bool {
         && (contact.point.y - p.surface_height()).abs() < 1e-12
         && p.section().span().contains(contact.point.x)
 }
+
+/// `f` of every item, on two worker threads over an atomic job counter (the machine has two
+/// cores; an expensive item does not hold up a whole chunk): `(index, result)` pairs, in no
+/// particular order.
+pub fn on_two_workers<T: Sync, R: Send>(
+    items: &[T],
+    f: impl Fn(&T) -> R + Sync,
+) -> Vec<(usize, R)> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    std::thread::scope(|s| {
+        let workers: Vec<_> = (0..2)
+            .map(|_| {
+                s.spawn(|| {
+                    let mut out = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(item) = items.get(i) else { break out };
+                        out.push((i, f(item)));
+                    }
+                })
+            })
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().unwrap())
+            .collect()
+    })
+}

@@ -216,26 +216,7 @@ fn one_hop_from_the_domain_reaches_every_feasible_goal() {
             case.name
         );
     }
-    // Two workers over an atomic job counter: the machine has two cores.
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let tallies: Vec<(usize, Tally)> = std::thread::scope(|s| {
-        let workers: Vec<_> = (0..2)
-            .map(|_| {
-                s.spawn(|| {
-                    let mut out = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        let Some(job) = jobs.get(i) else { break out };
-                        out.push((i, check_policy(job)));
-                    }
-                })
-            })
-            .collect();
-        workers
-            .into_iter()
-            .flat_map(|w| w.join().unwrap())
-            .collect()
-    });
+    let tallies: Vec<(usize, Tally)> = on_two_workers(&jobs, check_policy);
     let simulated: usize = tallies.iter().map(|(_, t)| t.simulated).sum();
     let violations: usize = tallies.iter().map(|(_, t)| t.violations).sum();
     let worst = tallies
