@@ -216,7 +216,8 @@ pub struct Envelope {
 pub struct DescentChecks(Vec<([u64; 8], bool)>);
 
 impl DescentChecks {
-    /// What the descent check of `spec`'s domain side says on `model`, made once per domain side.
+    /// What the descent check of `policy`'s domain side says on `model`, made once per domain
+    /// side.
     fn cuts(&mut self, policy: &Policy, model: &Model) -> bool {
         let bits = |x: Real| x.to_bits();
         let key = [
@@ -257,12 +258,7 @@ impl Policy {
             r(spec.energy.hi),
         );
         let liftoff = liftoff_range_of(&spec.section, &spec.controls);
-        let name = format!(
-            "s{}.{}.e{}",
-            spec.section.index,
-            spec.kind.name(),
-            spec.level
-        );
+        let name = policy_name(spec.section.index, spec.kind, spec.level);
         let mut policy = Policy {
             id: spec.id,
             name,
@@ -304,7 +300,7 @@ impl Policy {
         );
         let mut policy = self.clone();
         if section.index != self.section.index {
-            policy.name = format!("s{}.{}.e{}", section.index, self.kind.name(), self.level);
+            policy.name = policy_name(section.index, self.kind, self.level);
         }
         policy.id = id;
         policy.section = section;
@@ -530,9 +526,9 @@ impl Policy {
     /// pushes the body into the wall). The shortest shift is the easiest: the liftoff point of the
     /// allowed range nearest the section.
     fn some_stance_shift_is_free(&self, model: &Model) -> bool {
-        // Over the span's liftoff range, which holds the touchdown range's whatever the flat
-        // ground (the goal box then stays valid under `renumbered`).
-        let range = self.span_liftoff();
+        // The liftoff range is the span's whatever the flat ground (the goal box then stays
+        // valid under `renumbered`).
+        let range = self.liftoff;
         if range.lo > range.hi {
             return false;
         }
@@ -592,11 +588,6 @@ impl Policy {
             }
         }
         true
-    }
-
-    /// `[b + dy_lo, a + dy_hi]` over the whole span: [`Policy::liftoff_range`], even empty.
-    fn span_liftoff(&self) -> Interval {
-        liftoff_range_of(&self.section, &self.controls)
     }
 
     /// The deadbeat control from `x` to `goal` over this policy's surface.
@@ -701,8 +692,7 @@ impl Policy {
     /// `|v'| >= min(1, k_lo) max |v|` (the tangential part is kept, the normal part scaled by k).
     fn compute_goal_box(&self, g: Real) -> Option<Aabb> {
         let norms = self.touchdowns.norm_range()?;
-        // The span's liftoff range holds the touchdown range's whatever the flat ground.
-        let liftoff = Some(self.span_liftoff()).filter(|r| r.lo <= r.hi)?;
+        let liftoff = self.liftoff_range()?;
         let k = self.controls.k;
         let out = self.speed_out;
         let out_max2 = out.lo.abs().max(out.hi.abs()).powi(2);
@@ -788,6 +778,11 @@ impl Policy {
         }
         false
     }
+}
+
+/// A policy's name: `s<section>.<kind>.e<level>`.
+fn policy_name(section: usize, kind: Kind, level: usize) -> String {
+    format!("s{section}.{}.e{level}", kind.name())
 }
 
 /// The liftoff points reached with a stance shift `dy` in `U` from every touchdown point of the
