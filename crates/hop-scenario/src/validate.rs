@@ -131,6 +131,23 @@ impl Checker {
         }
     }
 
+    /// [`Checker::positive`] and at most `max`.
+    fn positive_within(&mut self, field: &str, v: Real, max: Real, unit: &str) -> bool {
+        self.positive(field, v) && self.within(field, v, max, unit)
+    }
+
+    /// [`Checker::non_negative`] and at most `max`.
+    fn non_negative_within(
+        &mut self,
+        field: &str,
+        v: Real,
+        what: &str,
+        max: Real,
+        unit: &str,
+    ) -> bool {
+        self.non_negative(field, v, what) && self.within(field, v, max, unit)
+    }
+
     /// [`Checker::range`], each bound at most `max` in magnitude.
     fn range_within(&mut self, field: &str, r: Range, max: Real, unit: &str) -> Option<Interval> {
         let checked = self.range(field, r)?;
@@ -210,21 +227,17 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
         c.positive(field, v);
     }
     disturbances(&mut c, def);
-    if c.positive("planner.step_cost", def.planner.step_cost) {
-        c.within(
-            "planner.step_cost",
-            def.planner.step_cost,
-            magnitude::WEIGHT,
-            "",
-        );
-    }
+    c.positive_within(
+        "planner.step_cost",
+        def.planner.step_cost,
+        magnitude::WEIGHT,
+        "",
+    );
     for (field, v) in [
         ("planner.safety_weight", def.planner.safety_weight),
         ("planner.height_weight", def.planner.height_weight),
     ] {
-        if c.non_negative(field, v, "a weight") {
-            c.within(field, v, magnitude::WEIGHT, "");
-        }
+        c.non_negative_within(field, v, "a weight", magnitude::WEIGHT, "");
     }
     if def.max_hops == 0 {
         c.push("max_hops", "0", "must be at least 1");
@@ -235,9 +248,7 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
             format!("must be at most {MAX_HOPS} (a run of that many hops takes minutes)"),
         );
     }
-    if c.positive("time_step", def.time_step) {
-        c.within("time_step", def.time_step, magnitude::TIME_STEP, "s");
-    }
+    c.positive_within("time_step", def.time_step, magnitude::TIME_STEP, "s");
     let plant = params.as_ref().and_then(|p| plant(&mut c, &def.plant, p));
     sensing_checks(&mut c, def);
 
@@ -657,14 +668,14 @@ fn terrain_problem(
 
 /// Checks the policy parameters; returns the checked ranges the goal checks use.
 fn policies(c: &mut Checker, p: &PoliciesDef) -> CheckedPolicies {
-    let section = (c.positive("policies.section_length", p.section_length)
-        && c.within(
+    let section = c
+        .positive_within(
             "policies.section_length",
             p.section_length,
             magnitude::POSITION,
             "m",
-        ))
-    .then_some(p.section_length);
+        )
+        .then_some(p.section_length);
 
     let forward_speed = c.range_within(
         "policies.forward_speed",
@@ -681,9 +692,15 @@ fn policies(c: &mut Checker, p: &PoliciesDef) -> CheckedPolicies {
             );
         }
     }
-    let stop_speed = (c.non_negative("policies.stop_speed", p.stop_speed, "a speed")
-        && c.within("policies.stop_speed", p.stop_speed, magnitude::SPEED, "m/s"))
-    .then_some(p.stop_speed);
+    let stop_speed = c
+        .non_negative_within(
+            "policies.stop_speed",
+            p.stop_speed,
+            "a speed",
+            magnitude::SPEED,
+            "m/s",
+        )
+        .then_some(p.stop_speed);
 
     let apex_height = c
         .range_within(
@@ -947,13 +964,10 @@ fn disturbances(c: &mut Checker, def: &ScenarioDef) {
     };
     let unit = "N (1000 N per kg of model.mass)";
     c.within("disturbances.wind.constant", w.constant, wind_max, unit);
-    let amplitude_ok = c.non_negative(
+    let amplitude_ok = c.non_negative_within(
         "disturbances.wind.gust_amplitude",
         w.gust_amplitude,
         "an amplitude",
-    ) && c.within(
-        "disturbances.wind.gust_amplitude",
-        w.gust_amplitude,
         wind_max,
         unit,
     );
@@ -995,30 +1009,27 @@ fn disturbances(c: &mut Checker, def: &ScenarioDef) {
         ("disturbances.actuation_error.theta", a.theta),
         ("disturbances.actuation_error.dy", a.dy),
     ] {
-        if c.non_negative(field, v, "a standard deviation") {
-            c.within(field, v, magnitude::ERROR, "");
-        }
+        c.non_negative_within(field, v, "a standard deviation", magnitude::ERROR, "");
     }
-    if c.non_negative(
+    c.non_negative_within(
         "disturbances.sensed_height_error",
         d.sensed_height_error,
         "an error bound",
-    ) {
-        c.within(
-            "disturbances.sensed_height_error",
-            d.sensed_height_error,
-            magnitude::ERROR,
-            "m",
-        );
-    }
+        magnitude::ERROR,
+        "m",
+    );
 }
 
 /// The `sensing` section and `sensed_error`: finite values, a positive horizon, a horizon when
 /// nothing is known beyond it.
 fn sensing_checks(c: &mut Checker, def: &ScenarioDef) {
-    if c.non_negative("sensed_error", def.sensed_error, "a standard deviation") {
-        c.within("sensed_error", def.sensed_error, magnitude::ERROR, "m");
-    }
+    c.non_negative_within(
+        "sensed_error",
+        def.sensed_error,
+        "a standard deviation",
+        magnitude::ERROR,
+        "m",
+    );
     if def.sensed_error > 0.0 && def.disturbances.sensed_height_error > 0.0 {
         // Two draws of one error, each from its own stream: which one a study varies would be
         // anyone's guess.
