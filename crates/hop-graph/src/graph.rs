@@ -155,6 +155,24 @@ impl PreparesGraph {
     /// [`PreparesGraph::from_edges`] of their concatenation.
     pub fn from_sorted_runs(
         policy_count: usize,
+        first: Vec<Edge>,
+        second: Vec<Edge>,
+        stats: GraphStats,
+    ) -> Self {
+        let graph = Self::merged_and_indexed(policy_count, first, second, stats);
+        debug_assert!(
+            graph
+                .edges
+                .windows(2)
+                .all(|w| (w[0].from, w[0].to) < (w[1].from, w[1].to))
+        );
+        graph
+    }
+
+    /// [`PreparesGraph::from_sorted_runs`] without the check that no pair repeats (a counting
+    /// sort of the edges by target, filled while the runs are merged).
+    fn merged_and_indexed(
+        policy_count: usize,
         mut first: Vec<Edge>,
         second: Vec<Edge>,
         stats: GraphStats,
@@ -198,7 +216,6 @@ impl PreparesGraph {
         for slot in (0..i).rev() {
             place(slot, &first[slot]);
         }
-        debug_assert!(first.windows(2).all(|w| key(&w[0]) < key(&w[1])));
         let stats = GraphStats {
             edges: first.len(),
             ..stats
@@ -217,33 +234,7 @@ impl PreparesGraph {
         if !edges.is_sorted_by_key(|e| (e.from, e.to)) {
             edges.sort_by_key(|e| (e.from, e.to));
         }
-        // Counting sort of the edge indices by target.
-        let mut incoming_start = vec![0usize; policy_count + 1];
-        for e in edges.iter().filter(|e| e.to < policy_count) {
-            incoming_start[e.to + 1] += 1;
-        }
-        for j in 1..incoming_start.len() {
-            incoming_start[j] += incoming_start[j - 1];
-        }
-        let mut next = incoming_start.clone();
-        let mut incoming = vec![0usize; incoming_start[policy_count]];
-        for (index, e) in edges.iter().enumerate() {
-            if e.to < policy_count {
-                incoming[next[e.to]] = index;
-                next[e.to] += 1;
-            }
-        }
-        let stats = GraphStats {
-            edges: edges.len(),
-            ..stats
-        };
-        Self {
-            policy_count,
-            edges,
-            incoming,
-            incoming_start,
-            stats,
-        }
+        Self::merged_and_indexed(policy_count, edges, Vec::new(), stats)
     }
 }
 
