@@ -93,6 +93,14 @@ fn print_report(p: &Prepared, runs: &Runs) {
         let distance = ((y - goal.y).powi(2) + (z - goal.z).powi(2)).sqrt();
         let detail = match &run.outcome {
             Outcome::Crashed { .. } | Outcome::Invalid(_) => run.outcome.to_string(),
+            Outcome::NoPolicy if run.hops() == 0 => {
+                "no policy's domain holds the start apex".to_string()
+            }
+            Outcome::NoPolicy => "no policy's domain holds the measured apex".to_string(),
+            // The baseline replays the ideal run's controls: with none, it only hops in place.
+            Outcome::OutOfHops if label == "open_loop" && runs.ideal.hops() == 0 => {
+                "nothing to replay (the ideal run made no hop): hopped in place".to_string()
+            }
             _ => String::new(),
         };
         let line = format!(
@@ -103,9 +111,14 @@ fn print_report(p: &Prepared, runs: &Runs) {
         crate::say!("{}", line.trim_end());
     }
     crate::say!();
+    let sequence = selected_names(&p.generated, &runs.reactive);
     crate::say!(
         "reactive policy sequence: {}",
-        selected_names(&p.generated, &runs.reactive).join(" ")
+        if sequence.is_empty() {
+            "(none)".to_string()
+        } else {
+            sequence.join(" ")
+        }
     );
     for (label, run) in [("reactive", &runs.reactive), ("open_loop", &runs.open_loop)] {
         let table = hop_report::slip_hop_table(run, &p.generated.policies);

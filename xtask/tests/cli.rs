@@ -440,3 +440,42 @@ fn bad_flags_and_undrawable_map_errors_exit_cleanly_naming_them() {
         "no figure for a refused command"
     );
 }
+
+/// A start in no policy's domain: the table says so, and that the open loop had nothing to
+/// replay (it used to read as a bare `out_of_hops`).
+#[test]
+fn run_from_a_start_in_no_domain_says_why_each_controller_stopped() {
+    let dir = scratch("no-domain");
+    let file = dir.join("low-start.ron");
+    let scenario = small_scenario(r#""low-start""#, r#""""#, "").replace(
+        "start: (y: 0.2, z: 1.2, yd: 0.0)",
+        "start: (y: 0.5, z: 0.45, yd: 0.0)",
+    );
+    assert!(scenario.contains("z: 0.45"));
+    std::fs::write(&file, scenario).unwrap();
+    let figure = dir.join("low-start.svg");
+    let out = xtask(&[
+        "run",
+        file.to_str().unwrap(),
+        "--figure",
+        figure.to_str().unwrap(),
+    ]);
+    let t = text(&out);
+    assert!(out.status.success(), "{t}");
+    let row = |label: &str| {
+        t.lines()
+            .find(|l| l.starts_with(label))
+            .unwrap_or_default()
+            .to_string()
+    };
+    assert!(
+        row("reactive ").contains("no_policy")
+            && row("reactive ").contains("no policy's domain holds the start apex"),
+        "{t}"
+    );
+    assert!(
+        row("open_loop ").contains("nothing to replay (the ideal run made no hop)"),
+        "{t}"
+    );
+    assert!(t.contains("reactive policy sequence: (none)"), "{t}");
+}

@@ -627,13 +627,33 @@ pub fn sweep(
             })
             .collect();
     }
+    // Every grid point's disturbances pass the simulator's checks before any work (the rules
+    // between fields, such as gusts needing a sinusoid, hold for the varied copies too): an
+    // error names the point, not a column of `invalid` runs.
+    let varied = |values: &[Real]| {
+        let mut s = scenario.clone();
+        for (v, &x) in varies.iter().zip(values) {
+            v.knob.apply(&mut s, x);
+        }
+        s
+    };
+    for values in &grid {
+        if let Err(e) = varied(values).disturbances.validate() {
+            let at: Vec<String> = varies
+                .iter()
+                .zip(values)
+                .map(|(v, &x)| format!("{}={}", v.knob.path(), hop_scenario::sig(x)))
+                .collect();
+            return Err(Error::Sweep(format!(
+                "--vary at {}: the disturbances are invalid: {e}",
+                at.join(", ")
+            )));
+        }
+    }
     let base_seed = scenario.disturbances.seed;
     let mut points = Vec::with_capacity(grid.len());
     for values in grid {
-        let mut s = scenario.clone();
-        for (v, &x) in varies.iter().zip(&values) {
-            v.knob.apply(&mut s, x);
-        }
+        let s = varied(&values);
         let per_map = s.sensed_height_error > 0.0;
         // One plan for every trial unless each trial senses its own map.
         let shared = if per_map {

@@ -50,8 +50,8 @@ impl Wind {
         self.gust_amplitude != 0.0 && self.gust_components > 0
     }
 
-    /// Checks the wind: finite constant, finite non-negative gust amplitude and, when gusts are
-    /// on, a period range `0 < lo <= hi < inf` and at most [`MAX_GUST_COMPONENTS`] components.
+    /// Checks the wind: finite constant, finite non-negative gust amplitude with at least one
+    /// component when it is positive and, when gusts are on, a period range `0 < lo <= hi < inf` and at most [`MAX_GUST_COMPONENTS`] components.
     pub fn validate(&self) -> Result<()> {
         if !self.constant.is_finite() {
             return Err(Error::InvalidDisturbance {
@@ -60,6 +60,11 @@ impl Wind {
             });
         }
         non_negative("wind.gust_amplitude", self.gust_amplitude)?;
+        if self.gust_amplitude > 0.0 && self.gust_components == 0 {
+            return Err(Error::GustWithoutComponents {
+                amplitude: self.gust_amplitude,
+            });
+        }
         if self.has_gusts() {
             let (lo, hi) = self.gust_period;
             if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi) {

@@ -42,6 +42,12 @@ pub enum Error {
         /// Longest period, s.
         hi: Real,
     },
+    /// A gust amplitude with no sinusoid to carry it (it would be silently ignored).
+    #[error("gust amplitude {amplitude} N needs at least one gust component, got 0")]
+    GustWithoutComponents {
+        /// The gust amplitude, N.
+        amplitude: Real,
+    },
     /// More gust sinusoids than the simulator accepts.
     #[error("too many gust components: {count} (at most {max})")]
     TooManyGustComponents {

@@ -572,3 +572,39 @@ mod sweeps {
         );
     }
 }
+
+/// A `Hole` whose floor lies above the ground around it is a hurdle with no foothold
+/// (`docs/scenarios.md`): no section lies on it, every flight of the runs clears it, and the
+/// runs still reach the goal over it.
+#[test]
+fn a_hole_raised_above_its_neighbours_is_a_hurdle_to_fly_over() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig7.ron");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let ground = "Ground(start: 3.0, end: 4.5, height: 0.1),";
+    assert!(text.contains(ground));
+    let hurdle = "Ground(start: 3.0, end: 3.5, height: 0.1), \
+                  Hole(start: 3.5, end: 3.6, floor: 0.3), \
+                  Ground(start: 3.6, end: 4.5, height: 0.1),";
+    let text = text.replace(ground, hurdle);
+    let scenario = hop_scenario::load("fig7-hurdle.ron", &text).unwrap();
+    let mut p = prepare(scenario, &GraphOptions::default(), &|| {}).unwrap();
+    assert!(
+        p.generated
+            .sections
+            .iter()
+            .all(|s| s.end <= 3.5 || s.start >= 3.6),
+        "a section lies on the hurdle"
+    );
+    let runs = p.simulate();
+    for run in [&runs.ideal, &runs.reactive, &runs.open_loop] {
+        assert_eq!(run.outcome, Outcome::ReachedGoal);
+        // Every point of the body's path above the hurdle clears its top raised by the leg.
+        let over: Vec<_> = run
+            .path
+            .iter()
+            .filter(|q| (3.5..=3.6).contains(&q.x))
+            .collect();
+        assert!(!over.is_empty(), "the path never passes the hurdle");
+        assert!(over.iter().all(|q| q.y > 0.3 + 0.4), "{over:?}");
+    }
+}

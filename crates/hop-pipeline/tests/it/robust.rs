@@ -199,6 +199,29 @@ fn grids_beyond_the_cap_are_refused() {
     );
 }
 
+/// A gust amplitude varied on a scenario without gust sinusoids used to run with no gusts at all
+/// (the simulator dropped an amplitude no component carried): every grid point's disturbances
+/// are checked before any work, and the error names the point.
+#[test]
+fn a_grid_point_with_invalid_disturbances_is_refused_before_any_work() {
+    let mut scenario = small();
+    scenario.disturbances.wind.gust_components = 0;
+    let varies = [Vary::parse("disturbances.wind.gust_amplitude=0:0.1:2").unwrap()];
+    let e = sweep_error(&scenario, &varies, &SweepOptions::default());
+    assert!(
+        e.contains("--vary at disturbances.wind.gust_amplitude=0.1")
+            && e.contains("needs at least one gust component"),
+        "{e}"
+    );
+    // With a sinusoid the same grid runs.
+    scenario.disturbances.wind.gust_components = 1;
+    let options = SweepOptions {
+        trials: 1,
+        ..SweepOptions::default()
+    };
+    assert!(sweep(&scenario, &varies, &options, &|| {}).is_ok());
+}
+
 /// The second `--vary` of a quantity used to override the first silently.
 #[test]
 fn a_quantity_varied_twice_is_refused() {

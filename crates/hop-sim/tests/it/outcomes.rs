@@ -220,6 +220,15 @@ fn invalid_inputs_end_the_run_without_panicking() {
         run.outcome,
         Outcome::Invalid(Error::TooManyGustComponents { .. })
     ));
+    // An amplitude no sinusoid carries used to be dropped silently (no gusts at all).
+    let mut bad = Disturbances::default();
+    bad.wind.gust_amplitude = 0.1;
+    bad.wind.gust_components = 0;
+    let run = run_with(start, Control::SYMMETRIC, &bad, &ok);
+    assert!(matches!(
+        run.outcome,
+        Outcome::Invalid(Error::GustWithoutComponents { .. })
+    ));
     let bad_tolerance = SimConfig {
         tolerance: Tolerance {
             y: f64::NAN,
