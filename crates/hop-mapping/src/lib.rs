@@ -5,6 +5,28 @@
 //!
 //! A layer above the executive: it uses regions, graph, planner and the executive's domain index,
 //! and is a [`hop_sim::Controller`] that listens to [`hop_sim::Controller::observe`].
+//!
+//! A repair after a map change gives the graph a construction from scratch gives, edge for edge:
+//! ```
+//! use hop_dynamics::Params;
+//! use hop_graph::GraphOptions;
+//! use hop_mapping::{Network, repair};
+//! use hop_regions::{GenerationParams, Model};
+//! use hop_terrain::{PieceSpec, Terrain};
+//! let (params, options) = (GenerationParams::default(), GraphOptions::default());
+//! let flat = Terrain::new(&[PieceSpec::ground(0.0, 3.0, 0.0)]).unwrap();
+//! let old = Network::build(Model::new(Params::default(), &flat), &params, &options).unwrap();
+//! // The hopper found the last metre 0.1 m higher than the map said.
+//! let found = Terrain::new(&[
+//!     PieceSpec::ground(0.0, 2.0, 0.0),
+//!     PieceSpec::ground(2.0, 3.0, 0.1),
+//! ])
+//! .unwrap();
+//! let (repaired, stats) = repair(&old, &found, &params, &options).unwrap();
+//! let rebuilt = Network::build(Model::new(Params::default(), &found), &params, &options).unwrap();
+//! assert_eq!(repaired.graph.edges(), rebuilt.graph.edges());
+//! assert!(stats.edges_kept > 0 && stats.regenerated < repaired.generated.policies.len());
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)

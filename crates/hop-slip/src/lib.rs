@@ -12,6 +12,22 @@
 
 //!
 //! This crate knows no terrain: the stance takes a free-space guard, the map a ground height.
+//!
+//! One hop over flat ground, then the deadbeat back onto a goal apex that a SLIP can reach:
+//! ```
+//! use hop_dynamics::{Apex, Params};
+//! use hop_slip::{DeadbeatOptions, SlipControl, SlipParams, hop, solve};
+//! let (params, slip) = (Params::default(), SlipParams::default());
+//! let apex = Apex::new(0.0, 0.8, 1.0); // y, z (m), forward speed (m/s); ground at 0
+//! let neutral = slip.neutral();
+//! let step = hop(&params, &slip, &apex, &neutral, 0.0, false).unwrap();
+//! assert!(step.apex.y > apex.y && step.touchdown.foot.x > 0.0);
+//! // A goal that another control in the limits reaches exactly.
+//! let other = SlipControl::new(neutral.touchdown_angle + 0.02, 3500.0, 4500.0);
+//! let goal = hop(&params, &slip, &apex, &other, 0.0, false).unwrap().apex;
+//! let solution = solve(&params, &slip, &apex, &goal, 0.0, &neutral, &DeadbeatOptions::default());
+//! assert!(solution.residual < 1e-6, "{solution:?}");
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
