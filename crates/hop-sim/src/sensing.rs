@@ -18,7 +18,8 @@ pub struct Sensing {
     /// Report the ground height under the foot at each touchdown.
     pub touchdown: bool,
     /// Range of the forward scan at each apex, m (`None`: no scan). The scan covers
-    /// `[y, y + horizon]` when the apex speed is `>= 0`, `[y - horizon, y]` otherwise.
+    /// `[y, y + horizon]` when the apex speed is `> 0`, `[y - horizon, y]` when it is `< 0`,
+    /// and both ways, `[y - horizon, y + horizon]`, at rest.
     pub horizon: Option<Real>,
 }
 

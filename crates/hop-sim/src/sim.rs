@@ -2,7 +2,7 @@
 
 use hop_dynamics::flight::Touchdown;
 use hop_dynamics::stance::stance;
-use hop_dynamics::{Apex, Control, Interval, Params, Vector2};
+use hop_dynamics::{Apex, Control, Interval, Params, Real, Vector2};
 use hop_terrain::{ContactKind, Terrain};
 use rand_chacha::ChaCha8Rng;
 
@@ -46,6 +46,19 @@ fn validate(start: &Apex, disturbances: &Disturbances, config: &SimConfig) -> Re
     }
     disturbances.validate()?;
     config.validate()
+}
+
+/// The stretch a scan from the apex `(y, yd)` sees: `horizon` ahead, `[y, y + horizon]` moving
+/// forward and `[y - horizon, y]` backward; at rest (`yd = 0`) both ways, `[y - horizon, y +
+/// horizon]`, since the drop lands at `y` itself and the ground on either side of it decides.
+fn scan_span(y: Real, yd: Real, horizon: Real) -> Interval {
+    if yd > 0.0 {
+        Interval::new(y, y + horizon)
+    } else if yd < 0.0 {
+        Interval::new(y - horizon, y)
+    } else {
+        Interval::new(y - horizon, y + horizon)
+    }
 }
 
 /// Simulates the hopper on the real terrain `actual_ground` from the apex `start` (at `t = 0`).
@@ -172,11 +185,7 @@ impl World<'_> {
                 break Outcome::OutOfHops;
             }
             if let Some(horizon) = sensing.horizon {
-                let span = if apex.yd >= 0.0 {
-                    Interval::new(apex.y, apex.y + horizon)
-                } else {
-                    Interval::new(apex.y - horizon, apex.y)
-                };
+                let span = scan_span(apex.y, apex.yd, horizon);
                 let seen = sensing::scan(actual_ground, span, height_noise, &mut sensing_rng);
                 controller.observe(&seen);
             }

@@ -243,6 +243,31 @@ fn slip_scenarios_reach_the_goal_and_disturbed_open_loops_crash() {
     );
 }
 
+/// The fig9 variants from other starts at rest on the wrong stretch: the mapping executive
+/// reaches the goal from every one. The scan used to look only ahead, so the corrected map kept
+/// the prior's height behind the start (a rest longer than a section is not joined to the
+/// correction) and a step stood right under the resting hopper: no domain held the start, and the
+/// run ended at once from every start from 0.3 m on (16 of 72 starts 0.1 ... 0.9 reached the goal).
+#[test]
+fn mapping_reaches_the_goal_of_every_fig9_variant_from_starts_along_the_wrong_metre() {
+    let variants = ["m40", "m30", "m20", "m10", "p10", "p20", "p30", "p40"];
+    let starts = ["0.3", "0.4", "0.5", "0.6", "0.7", "0.8", "0.9", "0.35"];
+    for (variant, y) in variants.iter().zip(starts) {
+        let name = format!("fig9-off-{variant}");
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenarios")
+            .join(format!("{name}.ron"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        let at_rest = "start: (y: 0.2, z: 1.2, yd: 0.0)";
+        assert!(text.contains(at_rest), "{name}");
+        let text = text.replace(at_rest, &format!("start: (y: {y}, z: 1.2, yd: 0.0)"));
+        let scenario = hop_scenario::load(&name, &text).unwrap();
+        let mut p = prepare(scenario, &GraphOptions::default(), &|| {}).unwrap();
+        let m = p.simulate().mapping.expect("a mapping scenario");
+        assert_eq!(m.run.outcome, Outcome::ReachedGoal, "{name} from y = {y}");
+    }
+}
+
 #[test]
 fn the_mapping_executive_sees_the_missed_hole_and_wall_in_time() {
     let (_, runs) = scenario("hidden");

@@ -102,6 +102,52 @@ fn touchdowns_and_scans_report_the_actual_terrain() {
     assert_eq!(scans, decided);
 }
 
+/// The scan looks the way the hopper moves; at rest (`yd = 0`, where the drop lands at `y`
+/// itself) both ways. Scanning only ahead left the corrected map with a step right under a
+/// hopper at rest, and no domain held its start (fig9-off variants started at `y >= 0.3`).
+#[test]
+fn a_scan_looks_ahead_and_at_rest_both_ways() {
+    let actual = world();
+    let sensing = Sensing {
+        touchdown: false,
+        horizon: Some(1.5),
+    };
+    for (start, expected) in [
+        (Apex::new(4.0, 1.0, 0.5), [0.0, 1.5]),
+        (Apex::new(4.0, 1.0, -0.5), [-1.5, 0.0]),
+        (Apex::new(4.0, 1.0, 0.0), [-1.5, 1.5]),
+    ] as [(Apex, [f64; 2]); 3]
+    {
+        let mut c = recorder();
+        let run = World {
+            params: &params(),
+            plant: &hop_sim::Plant::Ball,
+            ground: &actual,
+            disturbances: &Disturbances::default(),
+            config: &config(3, 1e-3),
+            sensing: &sensing,
+        }
+        .run(start, &mut c);
+        let spans: Vec<_> = c
+            .seen
+            .iter()
+            .filter_map(|(hop, o)| match o {
+                Observation::Scan { span, .. } => Some((*hop, *span)),
+                Observation::Touchdown { .. } => None,
+            })
+            .collect();
+        assert_eq!(spans.len(), 3, "{:?}", run.outcome);
+        for (hop, span) in spans {
+            let y = run.apexes[hop].state.y;
+            assert_eq!(
+                [span.lo, span.hi],
+                expected.map(|d| y + d),
+                "start {start:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn sensing_changes_nothing_of_the_run() {
     assert_eq!(Sensing::NOTHING, Sensing::default());
