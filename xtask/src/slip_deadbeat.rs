@@ -49,7 +49,8 @@ pub struct Args {
     /// section length).
     #[arg(long, default_value_t = 0.01)]
     min_section: f64,
-    /// Write the residual distributions (SVG) here; default `out/<scenario>-deadbeat.svg`.
+    /// Write the residual distributions (SVG) here; default `out/<stem>-deadbeat.svg` (the FILE's
+    /// stem, as `run` names its figure).
     #[arg(long, value_name = "OUT.svg")]
     figure: Option<PathBuf>,
 }
@@ -383,7 +384,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let path = args
         .figure
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("out/{}-deadbeat.svg", scenario.name)));
+        .unwrap_or_else(|| crate::common::default_output(&args.file, "-deadbeat.svg"));
     crate::output::write_file(
         &path,
         &hop_report::residual_figure(&title, &series, args.tolerance)?,

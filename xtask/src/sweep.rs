@@ -29,7 +29,8 @@ pub struct Args {
     /// e.g. `0.1,0.1,0.1` (finite, >= 0, and `2 x` each finite).
     #[arg(long, value_name = "Y,Z,YD", value_delimiter = ',')]
     start_spread: Option<Vec<f64>>,
-    /// Output folder of `<scenario>-sweep.csv` and `<scenario>-sweep.svg`.
+    /// Output folder of `<stem>-sweep.csv` and `<stem>-sweep.svg` (`<stem>`: the FILE's name
+    /// without extension, other characters than letters, digits, `-`, `_`, `.` made `_`).
     #[arg(long, value_name = "DIR", default_value = "out")]
     out: PathBuf,
 }
@@ -81,9 +82,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .unwrap_or_default()
     );
     crate::say_raw!("{}", result.table());
+    // The files are named after the FILE's stem, never the scenario's `name` (which may hold
+    // `/` or `..`); the name stays in the title.
+    let stem = crate::common::output_stem(&args.file);
     let name = &scenario.name;
     write_file(
-        &args.out.join(format!("{name}-sweep.csv")),
+        &args.out.join(format!("{stem}-sweep.csv")),
         &result.csv()?,
         "table",
     )?;
@@ -127,7 +131,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         series,
     };
     write_file(
-        &args.out.join(format!("{name}-sweep.svg")),
+        &args.out.join(format!("{stem}-sweep.svg")),
         &sweep_figure(&figure)?,
         "figure",
     )?;

@@ -230,6 +230,37 @@ fn the_default_figure_is_the_file_stem_inside_out_whatever_the_name() {
     );
 }
 
+/// `sweep` named its files after the scenario's `name` (a name `../escaped/x` wrote outside
+/// `--out`); it follows the FILE's stem as `run` does, and its figure is well-formed XML.
+#[test]
+fn sweep_files_are_named_after_the_file_stem_inside_out() {
+    let dir = scratch("sweep-stem");
+    let file = dir.join("my course.ron");
+    std::fs::write(&file, small_scenario(r#""../escaped/x""#, r#""<b>&""#, "")).unwrap();
+    let out_dir = dir.join("a/b");
+    let out = xtask(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--vary",
+        "disturbances.wind.constant=0:0.1:2",
+        "--trials",
+        "2",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    for ext in ["csv", "svg"] {
+        assert!(
+            out_dir.join(format!("my_course-sweep.{ext}")).exists(),
+            "{}",
+            text(&out)
+        );
+    }
+    assert!(!dir.join("a/escaped").exists() && !dir.join("escaped").exists());
+    let svg = std::fs::read_to_string(out_dir.join("my_course-sweep.svg")).unwrap();
+    roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{e}"));
+}
+
 #[test]
 fn check_refuses_a_nul_in_the_name_and_notes_a_rounded_theta() {
     let dir = scratch("nul");

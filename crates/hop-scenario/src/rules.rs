@@ -215,8 +215,10 @@ pub(crate) fn work(
 }
 
 /// The library calls `run` starts with, done once: policy generation over the sensed terrain
-/// and the planner's goal test. Every problem is returned with its field path.
-pub(crate) fn dry_run(scenario: &Scenario, sensed_field: &str) -> Vec<Problem> {
+/// and the planner's goal test. Every problem is returned with its field path; a start that no
+/// policy's domain holds is a note on `start` (the run ends at once without a policy, which a
+/// scenario may mean to show; with `controller: Mapping` the first scan may still give it one).
+pub(crate) fn dry_run(scenario: &mut Scenario, sensed_field: &str) -> Vec<Problem> {
     let model = Model::new(scenario.params, &scenario.sensed);
     let generated = match generate(&model, &scenario.generation) {
         Ok(g) => g,
@@ -244,6 +246,21 @@ pub(crate) fn dry_run(scenario: &Scenario, sensed_field: &str) -> Vec<Problem> {
             num(scenario.generation.section_length),
             format!("no ground piece of the {sensed_field} is that long: no policies at all"),
         )];
+    }
+    let start = scenario.start;
+    if !generated
+        .policies
+        .iter()
+        .any(|p| p.domain_contains(&model, &start))
+    {
+        scenario.notes.push(Problem::new(
+            "start",
+            apex(&start),
+            format!(
+                "lies in no domain of the {} policies of the {sensed_field}: the ideal and reactive runs end at once with no_policy (its height above the ground, its speed or a touchdown off every section; with controller: Mapping the first scan may still give it one)",
+                generated.policies.len()
+            ),
+        ));
     }
     let goal = scenario.goal;
     if generated

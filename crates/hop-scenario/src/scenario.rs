@@ -116,11 +116,13 @@ pub fn load(source_name: &str, text: &str) -> Result<Scenario> {
     }
 }
 
-/// Sets the location of every problem from its field path.
+/// Sets the location of every problem from its field path and puts them in the file's order
+/// (those of defaulted fields, with no location, last; problems at one place keep their order).
 fn locate_all(text: &str, problems: &mut [Problem]) {
-    for p in problems {
+    for p in problems.iter_mut() {
         p.location = crate::locate::locate(text, &p.field);
     }
+    problems.sort_by_key(|p| (p.location.is_none(), p.location));
 }
 
 /// The text without a leading UTF-8 byte-order mark (editors on Windows write one).

@@ -275,8 +275,8 @@ pub(crate) fn validate(source_name: &str, def: &ScenarioDef) -> Result<Scenario>
             if !c.problems.is_empty() {
                 return Err(invalid(c.problems));
             }
-            let scenario = build(def, params, actual, sensed, plant, work, c.notes);
-            let problems = rules::dry_run(&scenario, sensed_field);
+            let mut scenario = build(def, params, actual, sensed, plant, work, c.notes);
+            let problems = rules::dry_run(&mut scenario, sensed_field);
             if problems.is_empty() {
                 Ok(scenario)
             } else {
@@ -460,6 +460,17 @@ fn plant(c: &mut Checker, def: &PlantDef, params: &Params) -> Option<Plant> {
             hi,
         }) => {
             c.push(format!("plant.{field}"), range((lo, hi)), expected);
+            None
+        }
+        Err(hop_slip::Error::StiffnessOutsideLimits { value, lo, hi }) => {
+            c.push(
+                "plant.stiffness",
+                num(value),
+                format!(
+                    "must lie within plant.limits.stiffness = {} N/m (the neutral gait's leg)",
+                    range((lo, hi))
+                ),
+            );
             None
         }
     }

@@ -15,6 +15,18 @@ pub enum Error {
         /// The offending value.
         value: Real,
     },
+    /// The nominal stiffness lies outside the stiffness limits.
+    #[error(
+        "SLIP parameter `stiffness` must lie within `limits.stiffness` = [{lo}, {hi}] N/m, got {value}"
+    )]
+    StiffnessOutsideLimits {
+        /// The nominal stiffness, N/m.
+        value: Real,
+        /// Lower limit, N/m.
+        lo: Real,
+        /// Upper limit, N/m.
+        hi: Real,
+    },
     /// A range is not finite and ordered, or does not hold what it must.
     #[error("SLIP range `{field}` = [{lo}, {hi}] {expected}")]
     InvalidRange {
@@ -27,6 +39,17 @@ pub enum Error {
         /// Upper bound.
         hi: Real,
     },
+}
+
+impl Error {
+    /// The field path inside the SLIP parameters the error names (`stiffness`, `limits.stiffness`,
+    /// ...).
+    pub fn field(&self) -> &'static str {
+        match self {
+            Error::InvalidParameter { field, .. } | Error::InvalidRange { field, .. } => field,
+            Error::StiffnessOutsideLimits { .. } => "stiffness",
+        }
+    }
 }
 
 /// The SLIP crate's result type.

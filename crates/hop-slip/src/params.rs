@@ -90,6 +90,15 @@ impl SlipParams {
                 value: self.stiffness,
             });
         }
+        let weight_per_leg = params.mass() * params.gravity() / params.leg_length();
+        if !(self.stiffness >= weight_per_leg) {
+            return Err(Error::InvalidParameter {
+                field: "stiffness",
+                expected: "must be at least m g / l0 (a softer leg cannot hold the body up at \
+                           full compression)",
+                value: self.stiffness,
+            });
+        }
         range("limits.stiffness", &self.limits.stiffness)?;
         range("limits.touchdown_angle", &self.limits.touchdown_angle)?;
         let k = self.limits.stiffness;
@@ -101,7 +110,6 @@ impl SlipParams {
                 hi: k.hi,
             });
         }
-        let weight_per_leg = params.mass() * params.gravity() / params.leg_length();
         if !(k.lo >= weight_per_leg) {
             return Err(Error::InvalidRange {
                 field: "limits.stiffness",
@@ -121,9 +129,8 @@ impl SlipParams {
             });
         }
         if !k.contains(self.stiffness) {
-            return Err(Error::InvalidRange {
-                field: "limits.stiffness",
-                expected: "must hold the nominal stiffness (the neutral gait)",
+            return Err(Error::StiffnessOutsideLimits {
+                value: self.stiffness,
                 lo: k.lo,
                 hi: k.hi,
             });

@@ -8,7 +8,7 @@ use hop_dynamics::{Interval, Params};
 use hop_regions::{GenerationParams, Model, generate};
 use hop_scenario::{LimitsDef, ScenarioError, load};
 
-use crate::{problems, read, ron_with, root};
+use crate::{load_with, problems, read, ron_with, root};
 
 /// Every problem of an error, as `(field, message)`; panics on a syntax error.
 fn invalid(name: &str, text: &str) -> Vec<hop_scenario::Problem> {
@@ -213,4 +213,25 @@ fn the_model_of_a_valid_scenario_is_unchanged() {
     assert_eq!(s.params, Params::new(1.0, 9.81, 0.4).unwrap());
     assert!(s.notes.is_empty());
     assert!(s.work.steps > 0.0 && s.work.steps <= LimitsDef::SIMULATION_STEPS as f64);
+}
+
+/// A start that no policy's domain holds (faster than every energy level's speed range) is
+/// accepted with a note on `start` ( `run` would end at once with `no_policy`, which a scenario
+/// may mean); the base scenario's start gets none.
+#[test]
+fn a_start_in_no_domain_is_accepted_with_a_note() {
+    let base = load_with(&[]);
+    assert!(
+        base.notes.iter().all(|n| n.field != "start"),
+        "{:?}",
+        base.notes
+    );
+    let s = load_with(&[("start", "(y: 0.2, z: 1.2, yd: 4.0)")]);
+    let note = s
+        .notes
+        .iter()
+        .find(|n| n.field == "start")
+        .unwrap_or_else(|| panic!("{:?}", s.notes));
+    assert!(note.message.contains("lies in no domain of the"), "{note}");
+    assert!(note.location.is_some(), "{note}");
 }

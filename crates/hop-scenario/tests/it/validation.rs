@@ -397,7 +397,8 @@ fn absurd_hop_limit() {
 fn bad_slip_parameters_name_their_field() {
     for (plant, field) in [
         ("Slip(stiffness: -5.0)", "plant.stiffness"),
-        ("Slip(stiffness: 50000.0)", "plant.limits.stiffness"),
+        ("Slip(stiffness: 50000.0)", "plant.stiffness"),
+        ("Slip(stiffness: 10.0)", "plant.stiffness"),
         ("Slip(damping: 200.0)", "plant.damping"),
         (
             "Slip(limits: (touchdown_angle: (0.1, 0.5)))",
