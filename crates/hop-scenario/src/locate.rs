@@ -323,6 +323,73 @@ pub(crate) fn locate(text: &str, path: &str) -> Option<(usize, usize)> {
     toks.get(at).map(|t| (t.line, t.column))
 }
 
+/// The field path (`max_hops`, `terrain[2].height`, `policies.k`) of the value being read at
+/// line and column (1-based) of `text`, for errors of text that did not parse: the keys and list
+/// indices of the groups open before that point; with `group_only`, the path of the innermost
+/// group itself (without the field last read in it: for an error at a group's end, such as a
+/// missing field). `None` outside every field.
+pub(crate) fn field_at(text: &str, line: usize, column: usize, group_only: bool) -> Option<String> {
+    struct Frame {
+        open: char,
+        key: Option<String>,
+        index: usize,
+    }
+    let chars: Vec<char> = text.chars().collect();
+    let toks = tokenize(&chars);
+    let mut stack: Vec<Frame> = Vec::new();
+    for (k, t) in toks.iter().enumerate() {
+        if (t.line, t.column) >= (line, column) {
+            break;
+        }
+        match t.kind {
+            Kind::Open(open) => stack.push(Frame {
+                open,
+                key: None,
+                index: 0,
+            }),
+            Kind::Close => {
+                stack.pop();
+            }
+            Kind::Colon => {
+                let name = k
+                    .checked_sub(1)
+                    .and_then(|j| toks.get(j))
+                    .filter(|p| p.kind == Kind::Atom)
+                    .map(|p| chars[p.start..p.end].iter().collect::<String>());
+                if let (Some(top), Some(name)) = (stack.last_mut(), name) {
+                    top.key = Some(name);
+                }
+            }
+            Kind::Comma => {
+                if let Some(top) = stack.last_mut() {
+                    top.index += 1;
+                    top.key = None;
+                }
+            }
+            Kind::Atom => {}
+        }
+    }
+    if group_only {
+        if let Some(top) = stack.last_mut() {
+            top.key = None;
+        }
+    }
+    let mut path = String::new();
+    for f in &stack {
+        match (&f.key, f.open) {
+            (Some(key), _) => {
+                if !path.is_empty() {
+                    path.push('.');
+                }
+                path.push_str(key);
+            }
+            (None, '[') if !path.is_empty() => path.push_str(&format!("[{}]", f.index)),
+            _ => {}
+        }
+    }
+    (!path.is_empty()).then_some(path)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -338,5 +405,35 @@ mod tests {
         assert_eq!(locate(TEXT, "policies.k"), Some((8, 15)));
         assert_eq!(locate(TEXT, "sensed_terrain[0].end"), Some((9, 51)));
         assert_eq!(locate(TEXT, "goal.y"), None);
+    }
+
+    fn col_of(line: usize, what: &str) -> usize {
+        TEXT.split('\n').nth(line - 1).unwrap().rfind(what).unwrap() + 1
+    }
+
+    #[test]
+    fn the_field_being_read_at_a_point() {
+        let at = |line, column| field_at(TEXT, line, column, false);
+        // `    name: "a, (b",` : inside the string's value.
+        assert_eq!(at(4, 12).as_deref(), Some("name"));
+        // The second piece's `end: 3.0` (line 6).
+        let line6 = TEXT.split('\n').nth(5).unwrap();
+        let col = line6.rfind("3.0").unwrap() + 1;
+        assert_eq!(at(6, col).as_deref(), Some("terrain[1].end"));
+        // `theta: (-1.0, 1.0)`: the range's second bound.
+        let line8 = TEXT.split('\n').nth(7).unwrap();
+        let col = line8.find("1.0)").unwrap() + 1;
+        assert_eq!(at(8, col).as_deref(), Some("policies.theta"));
+        // Inside `Some([...])`: the list's first piece.
+        let line9 = TEXT.split('\n').nth(8).unwrap();
+        let col = line9.find("end").unwrap() + 6;
+        assert_eq!(at(9, col).as_deref(), Some("sensed_terrain[0].end"));
+        // Before the first field: none.
+        assert_eq!(at(3, 1), None);
+        // The group only: the piece, not its field.
+        assert_eq!(
+            field_at(TEXT, 6, col_of(6, "3.0"), true).as_deref(),
+            Some("terrain[1]")
+        );
     }
 }

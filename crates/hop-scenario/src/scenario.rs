@@ -207,10 +207,56 @@ fn syntax_message(text: &str, e: &ron::error::SpannedError) -> String {
         .next()
         .is_some_and(|c| c.is_ascii_digit() || matches!(c, '-' | '+' | '.' | '(' | '['));
     if message.contains("identifier") && looks_like_value {
-        "expected a field name, found a value: a struct here has named fields, e.g. `(y: 0.2, z: 1.2, yd: 0.0)`, not a tuple `(0.2, 1.2, 0.0)`"
-            .to_owned()
+        return "expected a field name, found a value: a struct here has named fields, e.g. `(y: 0.2, z: 1.2, yd: 0.0)`, not a tuple `(0.2, 1.2, 0.0)`"
+            .to_owned();
+    }
+    // The text of the line before the error, blanks trimmed: what was just read.
+    let before: String = text
+        .split('\n')
+        .nth(line.saturating_sub(1))
+        .map(|l| l.chars().take(column.saturating_sub(1)).collect())
+        .unwrap_or_default();
+    let before = before.trim_end();
+    let word: String = {
+        let rev: String = before
+            .chars()
+            .rev()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect();
+        rev.chars().rev().collect()
+    };
+    let hint = if message.starts_with("expected comma")
+        && at.starts_with('.')
+        && before.ends_with(|c: char| c.is_ascii_digit())
+    {
+        ": this field takes a whole number (e.g. `60`, not `60.0`)"
+    } else if message.contains("integer is out of bounds") {
+        ": this field takes a whole number from 0 to 18446744073709551615"
+    } else if message.contains("expected opening `(`") && at.starts_with('[') {
+        ": a range or a struct is written in parentheses, e.g. `(0.5, 2.0)`, not brackets"
+    } else if message.contains("expected opening `(`")
+        && word.starts_with(|c: char| c.is_ascii_uppercase())
+    {
+        ": a variant with fields takes parentheses, `Name()` for all defaults (e.g. `Slip()`)"
     } else {
-        message
+        ""
+    };
+    // At a group's end (a field missing) the group is meant, not its last field; at the next
+    // field's name (a comma missing) the field before it.
+    let missing = message.contains("missing field");
+    let next_name = {
+        let name_len = at
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .count();
+        name_len > 0 && at.chars().skip(name_len).find(|c| !c.is_whitespace()) == Some(':')
+    };
+    match crate::locate::field_at(text, line, column, missing) {
+        Some(field) if message.starts_with("expected comma") && next_name => {
+            format!("after {field}: {message}{hint}")
+        }
+        Some(field) => format!("{field}: {message}{hint}"),
+        None => format!("{message}{hint}"),
     }
 }
 

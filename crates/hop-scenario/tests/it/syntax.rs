@@ -109,3 +109,40 @@ fn never_panics_on_garbage() {
         assert!(load("garbage.ron", text).is_err(), "{text:?}");
     }
 }
+
+/// Type errors a user makes (found by a new-user audit) name the field and say what it takes;
+/// they were ron's bare `expected comma`, `integer is out of bounds`, ``expected opening `(` ``.
+#[test]
+fn type_errors_name_the_field_and_what_it_takes() {
+    for (field, value, expected) in [
+        (
+            "max_hops",
+            "60.0",
+            "max_hops: expected comma: this field takes a whole number (e.g. `60`, not `60.0`)",
+        ),
+        (
+            "max_hops",
+            "-1",
+            "max_hops: integer is out of bounds: this field takes a whole number from 0 to",
+        ),
+        (
+            "disturbances",
+            "(seed: -1)",
+            "disturbances.seed: integer is out of bounds",
+        ),
+        (
+            "plant",
+            "Slip",
+            "plant: expected opening `(`: a variant with fields takes parentheses, `Name()` for all defaults (e.g. `Slip()`)",
+        ),
+        (
+            "policies",
+            "(k: [0.5, 2.0])",
+            "policies.k: expected opening `(`: a range or a struct is written in parentheses",
+        ),
+    ] {
+        let text = ron_with(&[(field, value)]);
+        let (_, _, message) = syntax_error_of("test.ron", &text);
+        assert!(message.contains(expected), "{field}: {value}: {message}");
+    }
+}
