@@ -61,7 +61,7 @@ fn check_fails_with_line_and_column_on_a_malformed_file_and_goes_on() {
     let t = text(&out);
     assert!(!out.status.success(), "{t}");
     assert!(
-        t.contains("scenarios/invalid/missing_comma.ron:5:5: expected comma"),
+        t.contains("scenarios/invalid/missing_comma.ron:5:5: after model: expected comma"),
         "{t}"
     );
     assert!(t.contains("scenarios/missing.ron: cannot read"), "{t}");
