@@ -40,7 +40,11 @@ pub fn write_run_outputs(
         .as_ref()
         .map_or_else(Vec::new, |m| hop_report::recovery_apexes(&m.run));
     let fig = RunFigure {
-        title: xml_text(&format!("{}: {}", s.name, s.description)),
+        title: xml_text(&if s.description.trim().is_empty() {
+            s.name.clone()
+        } else {
+            format!("{}: {}", s.name, s.description)
+        }),
         model: &p.model,
         actual: &s.actual,
         sensed: &s.sensed,

@@ -92,11 +92,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "table",
     )?;
     // The figure: x the first varied quantity, a curve per controller and value of the others.
-    let x_label = result
-        .names
-        .first()
-        .cloned()
-        .unwrap_or_else(|| "grid point".to_string());
+    let x_label = varies.first().map_or_else(
+        || "grid point".to_string(),
+        |v| format!("{} ({})", v.knob.path(), v.knob.unit()),
+    );
     let mut series: Vec<SweepSeries> = Vec::new();
     for (i, p) in result.points.iter().enumerate() {
         let x = p.values.first().copied().unwrap_or(i as f64);

@@ -83,6 +83,18 @@ impl Knob {
             .map_or("", |(_, n)| *n)
     }
 
+    /// The unit of the quantity's values, as the schema gives it.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Knob::WindConstant | Knob::GustAmplitude => "N",
+            Knob::Noise => "m, m, m/s",
+            Knob::NoiseY | Knob::NoiseZ | Knob::ActuationDy | Knob::SensedHeightError => "m",
+            Knob::NoiseYd => "m/s",
+            Knob::ActuationK => "relative",
+            Knob::ActuationTheta => "rad",
+        }
+    }
+
     /// Sets the quantity in `scenario` to `value`.
     pub fn apply(self, scenario: &mut Scenario, value: Real) {
         let d = &mut scenario.disturbances;

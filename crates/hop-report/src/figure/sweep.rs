@@ -29,7 +29,7 @@ pub struct SweepFigure {
 }
 
 /// Draws the success rates (lines and markers) with their intervals (vertical bars) against the
-/// varied quantity, as SVG.
+/// varied quantity, as SVG; the curves are set 1 % of the axis apart so none hides another.
 pub fn sweep_figure(fig: &SweepFigure) -> Result<String> {
     ensure_fonts()?;
     let xs = fig.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
@@ -64,7 +64,12 @@ pub fn sweep_figure(fig: &SweepFigure) -> Result<String> {
             .draw()
             .map_err(Error::draw)?;
         let mut palette = PALETTE_EXTRA.iter().cycle();
-        for s in &fig.series {
+        // The curves side by side (1 % of the axis apart), so that equal rates do not hide one
+        // another's interval; the axis still reads the varied values.
+        let step = 0.01 * (hi - lo + 2.0 * pad);
+        let centre = 0.5 * (fig.series.len() as Real - 1.0);
+        for (i, s) in fig.series.iter().enumerate() {
+            let dx = (i as Real - centre) * step;
             let colour = match s.controller.as_str() {
                 "reactive" => BLUE,
                 "open_loop" => RED,
@@ -72,20 +77,26 @@ pub fn sweep_figure(fig: &SweepFigure) -> Result<String> {
             };
             let style = colour.stroke_width(2);
             chart
-                .draw_series(LineSeries::new(s.points.iter().map(|p| (p.0, p.1)), style))
+                .draw_series(LineSeries::new(
+                    s.points.iter().map(|p| (p.0 + dx, p.1)),
+                    style,
+                ))
                 .map_err(Error::draw)?
                 .label(s.label.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
             chart
                 .draw_series(s.points.iter().map(|p| {
-                    PathElement::new(vec![(p.0, p.2), (p.0, p.3)], colour.stroke_width(2))
+                    PathElement::new(
+                        vec![(p.0 + dx, p.2), (p.0 + dx, p.3)],
+                        colour.stroke_width(2),
+                    )
                 }))
                 .map_err(Error::draw)?;
             chart
                 .draw_series(
                     s.points
                         .iter()
-                        .map(|p| Circle::new((p.0, p.1), 4, colour.filled())),
+                        .map(|p| Circle::new((p.0 + dx, p.1), 4, colour.filled())),
                 )
                 .map_err(Error::draw)?;
         }
