@@ -360,11 +360,13 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
     bar.finish_and_clear();
     let what = if def.is_some() {
         "a new terrain per seed (terrain_generator.seed = seed)".to_string()
-    } else {
+    } else if scenario.sensed_error > 0.0 {
         format!(
             "a new sensed map per seed (height error sd {} m)",
             hop_scenario::sig(scenario.sensed_error)
         )
+    } else {
+        "the file's sensed map, new disturbance draws per seed".to_string()
     };
     crate::say!(
         "scenario {}: {} seeds from {}, {what}",
@@ -421,8 +423,14 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
                 recoveries: &d.recoveries,
             })
             .collect();
-        // Every seed has its own sensed map: none is drawn.
-        write_study_figure(args, model, s, &s.actual, &title, trajectories)?;
+        // With a sensed-map error every seed has its own map: none is drawn; otherwise the
+        // file's sensed map (the mapping executive's prior), dashed where it differs.
+        let sensed = if s.sensed_error > 0.0 {
+            &s.actual
+        } else {
+            &s.sensed
+        };
+        write_study_figure(args, model, s, sensed, &title, trajectories)?;
     }
     Ok(())
 }

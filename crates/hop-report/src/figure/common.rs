@@ -195,15 +195,37 @@ pub(crate) fn outline(terrain: &Terrain, bottom: Real) -> Vec<(Real, Real)> {
 pub(crate) type Chart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Fills the terrain under its outline (ground light grey, holes dark grey) within the view.
+/// The stretches beyond both ends of the map within `y`, with the floor of the hole that lies
+/// there (`HOLE_DEPTH` below the lowest piece): where a hopper that leaves the map falls.
+fn beyond_map(terrain: &Terrain, y: Interval) -> Vec<hop_terrain::Piece> {
+    let (Some(first), Some(last)) = (terrain.pieces().first(), terrain.pieces().last()) else {
+        return Vec::new();
+    };
+    let floor = terrain.height_at(first.start - 1.0);
+    [(y.lo, first.start), (last.end, y.hi)]
+        .into_iter()
+        .filter(|(a, b)| a < b)
+        .map(|(start, end)| hop_terrain::Piece {
+            start,
+            end,
+            height: floor,
+            surface: Surface::Hole,
+        })
+        .collect()
+}
+
+/// Fills the terrain under its outline (ground light grey, holes dark grey) within the view,
+/// the hole beyond both ends of the map included.
 pub(crate) fn draw_terrain_fill(
     chart: &mut Chart<'_, '_>,
     terrain: &Terrain,
     view: &View,
 ) -> Result<()> {
+    let beyond = beyond_map(terrain, view.y);
     let rects: Vec<(Rect, RGBColor)> = terrain
         .pieces()
         .iter()
+        .chain(&beyond)
         .filter_map(|p| {
             let r = Rect {
                 y: Interval::new(p.start, p.end),
@@ -234,10 +256,15 @@ pub(crate) fn draw_outline(
     style: ShapeStyle,
 ) -> Result<()> {
     let points = outline(terrain, view.z.lo - 1.0);
-    for piece in view.clip_polyline(&points) {
-        chart
-            .draw_series(std::iter::once(PathElement::new(piece, style)))
-            .map_err(Error::draw)?;
+    let floors = beyond_map(terrain, view.y)
+        .into_iter()
+        .map(|p| vec![(p.start, p.height), (p.end, p.height)]);
+    for line in std::iter::once(points).chain(floors) {
+        for piece in view.clip_polyline(&line) {
+            chart
+                .draw_series(std::iter::once(PathElement::new(piece, style)))
+                .map_err(Error::draw)?;
+        }
     }
     Ok(())
 }
