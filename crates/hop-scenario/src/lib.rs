@@ -27,6 +27,7 @@ mod locate;
 mod rules;
 mod scenario;
 pub mod schema;
+mod slip_limits;
 mod validate;
 
 pub use error::{Problem, Result, ScenarioError};
@@ -34,4 +35,5 @@ pub use format::{SIGNIFICANT_DIGITS, sig};
 pub use rules::{Limits, THETA_SLACK, WorkEstimate};
 pub use scenario::{ControllerKind, Scenario, SensingConfig, expand_generator, load, parse};
 pub use schema::LimitsDef;
+pub use slip_limits::slip_generation;
 pub use validate::{MAX_GAIN, MAX_HOPS, magnitude};

@@ -220,7 +220,18 @@ pub(crate) fn work(
 /// scenario may mean to show; with `controller: Mapping` the first scan may still give it one).
 pub(crate) fn dry_run(scenario: &mut Scenario, sensed_field: &str) -> Vec<Problem> {
     let model = Model::new(scenario.params, &scenario.sensed);
-    let generated = match generate(&model, &scenario.generation) {
+    // The limits `run` generates with: a SLIP's own with `policy_limits: Derived`.
+    let (generation, limits) = match scenario.plant {
+        hop_sim::Plant::Slip(slip) if scenario.slip_policy_limits => (
+            crate::slip_generation(&scenario.params, &slip, &scenario.generation).0,
+            "the SLIP-derived k, theta and shifts (plant.policy_limits: Derived)",
+        ),
+        _ => (
+            scenario.generation.clone(),
+            "policies.k, theta and the shifts",
+        ),
+    };
+    let generated = match generate(&model, &generation) {
         Ok(g) => g,
         Err(hop_regions::Error::InvalidParameter { field, value }) => {
             return vec![Problem::new(
@@ -279,7 +290,7 @@ pub(crate) fn dry_run(scenario: &mut Scenario, sensed_field: &str) -> Vec<Proble
         "goal",
         apex(&goal),
         format!(
-            "{kind} that lies in no feasible goal set of the {} policies of the {sensed_field}: no policy can reach it (a goal apex must be reachable from a whole domain with a control within policies.k, theta and the shifts)",
+            "{kind} that lies in no feasible goal set of the {} policies of the {sensed_field}: no policy can reach it (a goal apex must be reachable from a whole domain with a control within {limits})",
             generated.policies.len()
         ),
     )]

@@ -235,3 +235,26 @@ fn a_start_in_no_domain_is_accepted_with_a_note() {
     assert!(note.message.contains("lies in no domain of the"), "{note}");
     assert!(note.location.is_some(), "{note}");
 }
+
+/// `check` plans with the limits `run` generates with: fig7-slip with the SLIP-derived limits has
+/// its goal in no goal set (`docs/slip.md`), which `check` used to accept (its dry run used the
+/// file's limits) and `run` then refused.
+#[test]
+fn the_dry_run_uses_the_slip_derived_limits() {
+    let (name, text) = read("scenarios/fig7-slip.ron");
+    let plant = "plant: Slip(stiffness: 4000.0, damping: 0.0),";
+    assert!(text.contains(plant));
+    assert!(load(&name, &text).is_ok());
+    let derived = text.replace(
+        plant,
+        "plant: Slip(stiffness: 4000.0, damping: 0.0, policy_limits: Derived),",
+    );
+    let p = invalid(&name, &derived);
+    assert_eq!(p.len(), 1, "{p:?}");
+    assert_eq!(p[0].field, "goal");
+    assert!(
+        p[0].message.contains("plant.policy_limits: Derived"),
+        "{}",
+        p[0]
+    );
+}

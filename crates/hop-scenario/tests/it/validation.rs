@@ -437,8 +437,14 @@ fn slip_plant_defaults_load() {
     );
     assert!(!scenario.slip_policy_limits);
     assert!(scenario.slip_recovery);
-    let derived = load_with(&[("plant", "Slip(policy_limits: Derived)")]);
-    assert!(derived.slip_policy_limits);
+    // The SLIP-derived limits are taken: on today's defaults their `theta` (+-0.060) leaves
+    // every goal set of this course empty, and the dry run (which generates with them, as `run`
+    // does) says so (`docs/slip.md`, "Policy limits for a SLIP").
+    let derived = problems(&[("plant", "Slip(policy_limits: Derived)")]);
+    assert!(
+        derived.contains("plant.policy_limits: Derived"),
+        "{derived}"
+    );
     assert!(!load_with(&[("plant", "Slip(recovery: false)")]).slip_recovery);
     assert_eq!(load_with(&[]).plant, hop_sim::Plant::Ball);
 }
