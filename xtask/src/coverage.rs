@@ -59,7 +59,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let model = Model::new(scenario.params, &scenario.sensed);
     let generated = generate(&model, &scenario.generation)?;
     let mut speeds = vec![args.speed];
-    // Fig. 5's speed comes first; Figs. 4 and 6 show every speed once.
+    // Fig. 5 is drawn at the first speed; Figs. 4 and 6 show every speed once, increasing.
     speeds.extend(args.speeds.iter().copied().filter(|v| *v != args.speed));
     let coverage =
         hop_report::coverage_figures(&model, &generated.policies, &scenario.actual, &speeds)?;

@@ -46,7 +46,7 @@ pub struct Coverage {
     pub domains: String,
     /// Fig. 6 as small multiples: `G_g` at every speed (over `D_g`, drawn faint).
     pub goals: String,
-    /// Covered areas, one per speed in the given order.
+    /// Covered areas, one per speed, by increasing speed.
     pub slices: Vec<SliceCoverage>,
 }
 
@@ -102,7 +102,11 @@ pub fn coverage_figures(
             (s, d, g)
         })
         .collect();
-    let slices = rasters
+    // Fig. 5 is the first speed given; the small multiples (Figs. 4 and 6) and the table go by
+    // increasing speed.
+    let mut by_speed: Vec<&(Real, Raster, Raster)> = rasters.iter().collect();
+    by_speed.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let slices = by_speed
         .iter()
         .map(|(s, d, g)| SliceCoverage {
             speed: *s,
@@ -144,7 +148,7 @@ pub fn coverage_figures(
     )?;
     let domains = scene.draw(
         "Global domain coverage D_g over (y, z) at several apex speeds",
-        &rasters
+        &by_speed
             .iter()
             .map(|(s, d, _)| Panel {
                 caption: Some(format!("ẏ = {s:.2} m/s: covered {:.2} m²", d.area())),
@@ -159,7 +163,7 @@ pub fn coverage_figures(
     )?;
     let goals = scene.draw(
         "Global goal coverage G_g = D_g ∩ (∪ G_f) over (y, z) at several apex speeds",
-        &rasters
+        &by_speed
             .iter()
             .map(|(s, d, g)| Panel {
                 caption: Some(format!(

@@ -291,7 +291,10 @@ fn coverage_figures_are_well_formed_with_areas() {
     let speeds = [1.0, -2.0, 0.0, 2.0];
     let c = coverage_figures(&f.model, &f.generated.policies, &f.terrain, &speeds).unwrap();
     assert_eq!(c.slices.len(), speeds.len());
-    for (s, speed) in c.slices.iter().zip(speeds) {
+    // The table and the small multiples go by increasing speed (they followed the order given).
+    let mut sorted = speeds;
+    sorted.sort_by(f64::total_cmp);
+    for (s, speed) in c.slices.iter().zip(sorted) {
         assert_eq!(s.speed, speed);
         assert!(s.domain_area > 0.1, "{s:?}");
         assert!(s.goal_area >= 0.0 && s.goal_area <= s.domain_area, "{s:?}");
@@ -312,11 +315,14 @@ fn coverage_figures_are_well_formed_with_areas() {
         );
         assert!(svg.len() < 3_000_000, "{} bytes", svg.len());
     }
-    // Fig. 5's area is the first slice's.
+    // Fig. 5 is the first speed given; its panels in Fig. 4 come in the order of the speeds.
+    let first = c.slices.iter().find(|s| s.speed == speeds[0]).unwrap();
     assert!(
         c.domain_slice
-            .contains(&format!("{:.2} m²", c.slices[0].domain_area))
+            .contains(&format!("{:.2} m²", first.domain_area))
     );
+    let at = |label: &str| c.domains.find(label).unwrap();
+    assert!(at("-2.00 m/s") < at("0.00 m/s") && at("0.00 m/s") < at("1.00 m/s"));
 }
 
 #[test]
