@@ -404,7 +404,7 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
             "reactive" => 1,
             _ => 2,
         });
-        let maps = if s.sensed_error > 0.0 {
+        let maps = if scenario.sensed_error > 0.0 {
             ", a new sensed map each"
         } else {
             ""
@@ -425,7 +425,7 @@ fn map_study(args: &Args, scenario: hop_scenario::Scenario) -> anyhow::Result<()
             .collect();
         // With a sensed-map error every seed has its own map: none is drawn; otherwise the
         // file's sensed map (the mapping executive's prior), dashed where it differs.
-        let sensed = if s.sensed_error > 0.0 {
+        let sensed = if scenario.sensed_error > 0.0 {
             &s.actual
         } else {
             &s.sensed

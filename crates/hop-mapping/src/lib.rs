@@ -37,7 +37,7 @@ mod map;
 mod repair;
 
 pub use executive::{HopLog, MappingExecutive, MappingSetup};
-pub use map::{Change, Map, MapOptions, differences, unknown_map};
+pub use map::{Change, HEIGHT_ROUND_OFF, Map, MapOptions, differences, unknown_map};
 pub use repair::{Network, RepairStats, reach, repair};
 
 /// What can go wrong while mapping.

@@ -4,7 +4,7 @@
 //! An observation writes a stretch `[a, b]` at a sensed height `h~`; the map changes only where
 //! it differs from the observation:
 //! ```text
-//! changed  <=>  surface differs,  or both ground and |h~ - h_map| > tolerance
+//! changed  <=>  surface differs,  or both ground and |h~ - h_map| > max(tolerance, 1e-9 m)
 //! ```
 //! (a hole seen where the map has a hole changes nothing, whatever its floor). A written ground
 //! stretch that lies within the tolerance of a neighbouring ground piece takes the neighbour's
@@ -34,10 +34,17 @@ use crate::{Error, Result};
 /// Shorter pieces than this are dropped when the map is rewritten, m.
 const SLIVER: Real = 1e-9;
 
+/// The smallest height difference that counts as a change, m, whatever the tolerance: the felt
+/// height `z_v - l0` of a touchdown is the ground's only to round-off (`0.1 + 0.4 - 0.4` is
+/// `0.09999999999999998`), and with a tolerance of 0 every touchdown wrote a step of 1e-17 m,
+/// which the model takes for a wall, and the next scan wrote it back.
+pub const HEIGHT_ROUND_OFF: Real = 1e-9;
+
 /// How the map is updated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MapOptions {
-    /// A sensed ground height that differs from the map by more than this changes it, m.
+    /// A sensed ground height that differs from the map by more than this (and more than
+    /// [`HEIGHT_ROUND_OFF`]) changes it, m.
     pub tolerance: Real,
     /// A rest of a map piece shorter than this left beside a correction joins the correction, m
     /// (it could hold no foothold section of its own; the executive uses the section length).
@@ -191,20 +198,20 @@ impl Map {
         observation: &Observation,
         footprint: impl Fn(Real) -> Interval,
     ) -> Vec<Change> {
-        let writes: Vec<PieceSpec> = match observation {
+        let (observed, writes): (Interval, Vec<PieceSpec>) = match observation {
             Observation::Touchdown { y, height } => {
                 let span = footprint(*y);
                 self.mark_seen(span);
-                vec![PieceSpec::ground(span.lo, span.hi, *height)]
+                (span, vec![PieceSpec::ground(span.lo, span.hi, *height)])
             }
             Observation::Scan { span, pieces } => {
                 self.mark_seen(*span);
-                pieces.clone()
+                (*span, pieces.clone())
             }
         };
         let mut changes = Vec::new();
         for w in &writes {
-            changes.extend(self.write(w));
+            changes.extend(self.write(w, observed));
         }
         if !changes.is_empty() {
             self.rebuild();
@@ -212,8 +219,11 @@ impl Map {
         changes
     }
 
-    /// Writes one observed stretch where it differs from the map.
-    fn write(&mut self, seen: &PieceSpec) -> Vec<Change> {
+    /// Writes one observed stretch where it differs from the map; `observed` is the whole
+    /// observation's span. A short rest of a map piece joins the correction only outside it:
+    /// inside, the observation's other pieces say what is there (a rest joined there was
+    /// written over, and a hole seen whole could come out shortened or gone).
+    fn write(&mut self, seen: &PieceSpec, observed: Interval) -> Vec<Change> {
         let Some((&first, &last)) = self.pieces.first().zip(self.pieces.last()) else {
             return Vec::new();
         };
@@ -221,7 +231,7 @@ impl Map {
         if !(hi - lo > SLIVER && seen.height.is_finite()) {
             return Vec::new();
         }
-        let tolerance = self.options.tolerance;
+        let tolerance = self.options.tolerance.max(HEIGHT_ROUND_OFF);
         let differs = |p: &PieceSpec| match (p.surface, seen.surface) {
             (Surface::Ground, Surface::Ground) => (seen.height - p.height).abs() > tolerance,
             (Surface::Hole, Surface::Hole) => false,
@@ -242,10 +252,16 @@ impl Map {
             // (otherwise it joins the neighbouring cell of its height, in `rebuild`).
             let cell = self.cells[i];
             let before = i.checked_sub(1).and_then(|j| self.pieces.get(j));
-            if a - p.start < min_piece && !(cell && before.is_some_and(|q| level(p, q))) {
+            let (rest_before_unseen, rest_after_unseen) =
+                (a <= observed.lo + SLIVER, b >= observed.hi - SLIVER);
+            if rest_before_unseen
+                && a - p.start < min_piece
+                && !(cell && before.is_some_and(|q| level(p, q)))
+            {
                 a = p.start;
             }
-            if p.end - b < min_piece
+            if rest_after_unseen
+                && p.end - b < min_piece
                 && !(cell && self.pieces.get(i + 1).is_some_and(|q| level(p, q)))
             {
                 b = p.end;
@@ -280,7 +296,7 @@ impl Map {
     /// Snaps written ground to neighbours within tolerance, merges equal neighbours, rebuilds the
     /// terrain.
     fn rebuild(&mut self) {
-        let tolerance = self.options.tolerance;
+        let tolerance = self.options.tolerance.max(HEIGHT_ROUND_OFF);
         let n = self.pieces.len();
         for i in 0..n {
             if self.pieces[i].surface != Surface::Ground || self.cells[i] {

@@ -198,6 +198,12 @@ pub fn prepare(
         scenario.sensed = perturbed_sensed(&scenario, scenario.disturbances.seed)?;
         scenario.sensed_height_error = 0.0;
     }
+    // The file's `sensed_error` draws its map from the disturbance seed (`cargo xtask study`
+    // draws one per seed through `prepare_seeded`); `run` used to plan on the exact map.
+    if scenario.sensed_error != 0.0 {
+        scenario.sensed = sensed_with_error(&scenario, scenario.disturbances.seed)?;
+        scenario.sensed_error = 0.0;
+    }
     let mut timings = Timings::default();
     let mut scenario = scenario;
     let slip_limits = match scenario.plant {
@@ -257,6 +263,7 @@ pub fn prepare_seeded(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Prepared> {
     scenario.sensed = sensed_with_error(&scenario, seed)?;
+    scenario.sensed_error = 0.0;
     prepare(scenario, graph_options, progress)
 }
 

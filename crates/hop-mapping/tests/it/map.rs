@@ -237,3 +237,75 @@ fn a_correction_cuts_only_the_cells_it_meets_and_unchanged_cells_stay_apart() {
 fn unknown_flat() -> Terrain {
     Terrain::new(&[PieceSpec::ground(0.0, 3.0, 0.0)]).unwrap()
 }
+
+/// A scan that sees a hole whole writes it whole. A short rest of a map piece used to join the
+/// correction even inside the scan: the hole `[2.1, 2.4]` seen inside the guessed ground
+/// `[0, 2.5]` came out stretched to `[2.1, 2.5]` (the 0.1 m of ground after it, which the same
+/// scan saw, written over), and chains of such writes shortened or erased holes; on the
+/// fig9-like courses of a mapping audit 42 runs livelocked or crashed into a hole so.
+#[test]
+fn a_hole_seen_whole_is_written_whole() {
+    let prior = Terrain::new(&[
+        PieceSpec::ground(0.0, 2.5, 0.0),
+        PieceSpec::ground(2.5, 4.0, 0.3),
+    ])
+    .unwrap();
+    let mut map = Map::new(
+        &prior,
+        MapOptions {
+            tolerance: 0.01,
+            min_piece: 0.25,
+        },
+    )
+    .unwrap();
+    let changes = map.observe(
+        &scan(vec![
+            PieceSpec::ground(1.0, 2.1, 0.0),
+            PieceSpec::hole(2.1, 2.4, -1.0),
+            PieceSpec::ground(2.4, 2.5, 0.0),
+            PieceSpec::ground(2.5, 3.0, 0.3),
+        ]),
+        |y| Interval::new(y, y),
+    );
+    assert_eq!(changes.len(), 1, "{changes:?}");
+    let holes: Vec<_> = map
+        .pieces()
+        .iter()
+        .filter(|p| p.surface == Surface::Hole)
+        .map(|p| (p.start, p.end))
+        .collect();
+    assert_eq!(holes, vec![(2.1, 2.4)], "{:?}", map.pieces());
+    // Outside the scan a short rest still joins the correction (no stub without a section).
+    let mut map = Map::new(
+        &prior,
+        MapOptions {
+            tolerance: 0.01,
+            min_piece: 0.25,
+        },
+    )
+    .unwrap();
+    map.observe(&scan(vec![PieceSpec::ground(0.1, 1.0, -0.2)]), |y| {
+        Interval::new(y, y)
+    });
+    assert_eq!(map.pieces()[0], PieceSpec::ground(0.0, 1.0, -0.2));
+}
+
+/// With `tolerance: 0` a touchdown's felt height, the ground's to round-off, changes nothing
+/// (every touchdown wrote a 1e-17 m step, a wall to the model, and the run livelocked); a real
+/// difference of a micrometre still does.
+#[test]
+fn a_zero_tolerance_ignores_round_off() {
+    let prior = Terrain::new(&[PieceSpec::ground(0.0, 2.0, 0.1)]).unwrap();
+    let options = MapOptions {
+        tolerance: 0.0,
+        min_piece: 0.25,
+    };
+    let mut map = Map::new(&prior, options).unwrap();
+    let felt = 0.1 + 0.4 - 0.4;
+    assert_ne!(felt, 0.1);
+    let touchdown = |height| Observation::Touchdown { y: 1.0, height };
+    let footprint = |y: f64| Interval::new(y - 0.125, y + 0.125);
+    assert!(map.observe(&touchdown(felt), footprint).is_empty());
+    assert_eq!(map.pieces(), &[PieceSpec::ground(0.0, 2.0, 0.1)]);
+    assert_eq!(map.observe(&touchdown(0.1 + 1e-6), footprint).len(), 1);
+}

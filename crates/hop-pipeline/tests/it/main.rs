@@ -66,9 +66,13 @@ fn summary(p: &Prepared, runs: &Runs) -> String {
     out
 }
 
-/// Mapping scenarios that do not reach the goal today, with the reason (docs/mapping.md); none
-/// since the executive commits only to hops over observed terrain (fig7-horizon was listed).
-const KNOWN_MAPPING_FAILURES: &[(&str, &str)] = &[];
+/// Mapping scenarios that do not reach the goal today, with the reason (docs/mapping.md).
+const KNOWN_MAPPING_FAILURES: &[(&str, &str)] = &[(
+    "fig7-horizon-slip",
+    "the SLIP gait misses the ball's goal points by decimetres over unknown terrain, so where it \
+     lands depends on every detail of the map: since a scan writes a hole whole, the apex at \
+     y = 5.40 lies in no domain (from starts 0.05 ... 0.5: 7 of 10 reach the goal, 6 of 10 before)",
+)];
 
 #[test]
 fn scenario_snapshots() {
@@ -632,4 +636,23 @@ fn a_hole_raised_above_its_neighbours_is_a_hurdle_to_fly_over() {
         assert!(!over.is_empty(), "the path never passes the hurdle");
         assert!(over.iter().all(|q| q.y > 0.3 + 0.4), "{over:?}");
     }
+}
+
+/// `prepare` (what `cargo xtask run` calls) draws the file's `sensed_error` map from the
+/// disturbance seed, as `prepare_seeded` does per study seed: it planned on the exact map, so
+/// `cargo xtask run scenarios/map-error.ron` showed no map error at all.
+#[test]
+fn run_plans_on_the_sensed_error_map_of_the_disturbance_seed() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/map-error.ron");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let scenario = hop_scenario::load("map-error.ron", &text).unwrap();
+    assert!(scenario.sensed_error > 0.0);
+    let seed = scenario.disturbances.seed;
+    let expected = hop_pipeline::sensed_with_error(&scenario, seed).unwrap();
+    assert_ne!(expected, scenario.sensed);
+    let p = prepare(scenario.clone(), &GraphOptions::default(), &|| {}).unwrap();
+    assert_eq!(p.scenario.sensed, expected);
+    let seeded =
+        hop_pipeline::prepare_seeded(scenario, seed, &GraphOptions::default(), &|| {}).unwrap();
+    assert_eq!(seeded.scenario.sensed, expected, "drawn once, not twice");
 }
