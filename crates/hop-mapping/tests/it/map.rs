@@ -250,14 +250,14 @@ fn a_hole_seen_whole_is_written_whole() {
         PieceSpec::ground(2.5, 4.0, 0.3),
     ])
     .unwrap();
-    let mut map = Map::new(
-        &prior,
-        MapOptions {
+    let fresh = || {
+        let options = MapOptions {
             tolerance: 0.01,
             min_piece: 0.25,
-        },
-    )
-    .unwrap();
+        };
+        Map::new(&prior, options).unwrap()
+    };
+    let mut map = fresh();
     let changes = map.observe(
         &scan(vec![
             PieceSpec::ground(1.0, 2.1, 0.0),
@@ -276,14 +276,7 @@ fn a_hole_seen_whole_is_written_whole() {
         .collect();
     assert_eq!(holes, vec![(2.1, 2.4)], "{:?}", map.pieces());
     // Outside the scan a short rest still joins the correction (no stub without a section).
-    let mut map = Map::new(
-        &prior,
-        MapOptions {
-            tolerance: 0.01,
-            min_piece: 0.25,
-        },
-    )
-    .unwrap();
+    let mut map = fresh();
     map.observe(&scan(vec![PieceSpec::ground(0.1, 1.0, -0.2)]), |y| {
         Interval::new(y, y)
     });
