@@ -510,3 +510,34 @@ fn run_from_a_start_in_no_domain_says_why_each_controller_stopped() {
     );
     assert!(t.contains("reactive policy sequence: (none)"), "{t}");
 }
+
+/// A trace with a mapping run keeps the documented key order (`docs/trace.md`): the mapping log
+/// is added through a `serde_json::Value`, whose map sorted every object's keys alphabetically.
+#[test]
+fn a_mapping_trace_keeps_the_documented_key_order() {
+    let dir = scratch("mapping-trace");
+    let (figure, trace) = (dir.join("m20.svg"), dir.join("m20.json"));
+    let out = xtask(&[
+        "run",
+        "scenarios/fig9-off-m20.ron",
+        "--figure",
+        figure.to_str().unwrap(),
+        "--trace",
+        trace.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let json = std::fs::read_to_string(&trace).unwrap();
+    let at = |key: &str| {
+        json.find(&format!("\"{key}\""))
+            .unwrap_or_else(|| panic!("no {key}"))
+    };
+    assert!(at("version") < at("scenario") && at("scenario") < at("plant"));
+    assert!(at("plant") < at("policies") && at("policies") < at("runs"));
+    // A run's own fields too: `controller` before `outcome` before `apexes`.
+    assert!(at("controller") < at("outcome") && at("outcome") < at("apexes"));
+    let trace: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let runs = trace["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 4);
+    assert_eq!(runs[3]["controller"], "mapping");
+    assert!(runs[3]["mapping"].as_array().is_some_and(|m| !m.is_empty()));
+}
