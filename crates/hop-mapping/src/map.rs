@@ -231,7 +231,7 @@ impl Map {
         if !(hi - lo > SLIVER && seen.height.is_finite()) {
             return Vec::new();
         }
-        let tolerance = self.options.tolerance.max(HEIGHT_ROUND_OFF);
+        let tolerance = self.tolerance();
         let differs = |p: &PieceSpec| match (p.surface, seen.surface) {
             (Surface::Ground, Surface::Ground) => (seen.height - p.height).abs() > tolerance,
             (Surface::Hole, Surface::Hole) => false,
@@ -293,10 +293,16 @@ impl Map {
         changes
     }
 
+    /// The height difference a sensed height must exceed to change the map: the tolerance, at
+    /// least [`HEIGHT_ROUND_OFF`].
+    fn tolerance(&self) -> Real {
+        self.options.tolerance.max(HEIGHT_ROUND_OFF)
+    }
+
     /// Snaps written ground to neighbours within tolerance, merges equal neighbours, rebuilds the
     /// terrain.
     fn rebuild(&mut self) {
-        let tolerance = self.options.tolerance.max(HEIGHT_ROUND_OFF);
+        let tolerance = self.tolerance();
         let n = self.pieces.len();
         for i in 0..n {
             if self.pieces[i].surface != Surface::Ground || self.cells[i] {

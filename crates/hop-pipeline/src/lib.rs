@@ -205,7 +205,6 @@ pub fn prepare(
         scenario.sensed_error = 0.0;
     }
     let mut timings = Timings::default();
-    let mut scenario = scenario;
     let slip_limits = match scenario.plant {
         Plant::Slip(slip) if scenario.slip_policy_limits => {
             let (generation, limits) =

@@ -642,15 +642,16 @@ pub fn sweep(
     // Every grid point's disturbances pass the simulator's checks before any work (the rules
     // between fields, such as gusts needing a sinusoid, hold for the varied copies too): an
     // error names the point, not a column of `invalid` runs.
-    let varied = |values: &[Real]| {
-        let mut s = scenario.clone();
+    let set = |s: &mut Scenario, values: &[Real]| {
         for (v, &x) in varies.iter().zip(values) {
-            v.knob.apply(&mut s, x);
+            v.knob.apply(s, x);
         }
-        s
     };
+    // One copy serves every point: each sets every varied quantity.
+    let mut probe = scenario.clone();
     for values in &grid {
-        if let Err(e) = varied(values).disturbances.validate() {
+        set(&mut probe, values);
+        if let Err(e) = probe.disturbances.validate() {
             let at: Vec<String> = varies
                 .iter()
                 .zip(values)
@@ -665,7 +666,8 @@ pub fn sweep(
     let base_seed = scenario.disturbances.seed;
     let mut points = Vec::with_capacity(grid.len());
     for values in grid {
-        let s = varied(&values);
+        let mut s = scenario.clone();
+        set(&mut s, &values);
         let per_map = s.sensed_height_error > 0.0;
         // One plan for every trial unless each trial senses its own map.
         let shared = if per_map {

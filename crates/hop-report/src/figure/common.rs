@@ -198,17 +198,14 @@ pub(crate) type Chart<'a, 'b> =
 /// The stretches beyond both ends of the map within `y`, with the floor of the hole that lies
 /// there (`HOLE_DEPTH` below the lowest piece): where a hopper that leaves the map falls.
 fn beyond_map(terrain: &Terrain, y: Interval) -> Vec<hop_terrain::Piece> {
-    let (Some(first), Some(last)) = (terrain.pieces().first(), terrain.pieces().last()) else {
-        return Vec::new();
-    };
-    let floor = terrain.height_at(first.start - 1.0);
-    [(y.lo, first.start), (last.end, y.hi)]
+    let (start, end) = terrain.extent();
+    [(y.lo, start), (end, y.hi)]
         .into_iter()
         .filter(|(a, b)| a < b)
         .map(|(start, end)| hop_terrain::Piece {
             start,
             end,
-            height: floor,
+            height: terrain.off_map_height(),
             surface: Surface::Hole,
         })
         .collect()
