@@ -27,6 +27,13 @@ fn sweep_error(
     }
 }
 
+/// The message of `check_sweep`'s refusal of `varies` with the default options.
+fn check_error(varies: &[Vary]) -> String {
+    check_sweep(varies, &SweepOptions::default())
+        .unwrap_err()
+        .to_string()
+}
+
 /// `--start-spread 1e308,0,0`: `[-1e308, 1e308]` is wider than the largest float. The draw
 /// used to unwrap rand's `NonFinite` error.
 #[test]
@@ -177,9 +184,7 @@ fn grids_beyond_the_cap_are_refused() {
         Vary::parse("disturbances.actuation_error.k=0:0.1:2").unwrap(),
     ];
     const { assert!(1000 * 1000 * 2 > MAX_POINTS) };
-    let e = check_sweep(&varies, &SweepOptions::default())
-        .unwrap_err()
-        .to_string();
+    let e = check_error(&varies);
     assert!(
         e.contains("1000 x 1000 x 2 grid points are more than"),
         "{e}"
@@ -190,9 +195,7 @@ fn grids_beyond_the_cap_are_refused() {
         knob: Knob::NoiseY,
         values: vec![0.0, f64::NAN],
     }];
-    let e = check_sweep(&bad, &SweepOptions::default())
-        .unwrap_err()
-        .to_string();
+    let e = check_error(&bad);
     assert!(
         e.contains("disturbances.measurement_noise.y must be finite, got NaN"),
         "{e}"
@@ -238,9 +241,7 @@ fn a_quantity_varied_twice_is_refused() {
         Vary::parse("disturbances.measurement_noise.yd=0:0.1:2").unwrap(),
         Vary::parse("disturbances.measurement_noise=0:0.1:2").unwrap(),
     ];
-    let e = check_sweep(&overlapping, &SweepOptions::default())
-        .unwrap_err()
-        .to_string();
+    let e = check_error(&overlapping);
     assert!(
         e.contains(
             "disturbances.measurement_noise.yd and disturbances.measurement_noise set the same quantity"

@@ -35,6 +35,27 @@ fn world() -> hop_terrain::Terrain {
     ])
 }
 
+/// A run of `plant` over `actual` with `sensing`, `hops` hops at most, from `start`.
+fn sensed_run(
+    plant: &hop_sim::Plant,
+    actual: &hop_terrain::Terrain,
+    disturbances: &Disturbances,
+    hops: usize,
+    sensing: &Sensing,
+    start: Apex,
+    c: &mut dyn Controller,
+) -> hop_sim::Run {
+    World {
+        params: &params(),
+        plant,
+        ground: actual,
+        disturbances,
+        config: &config(hops, 1e-3),
+        sensing,
+    }
+    .run(start, c)
+}
+
 fn recorder() -> Recorder {
     Recorder {
         controls: vec![Control::SYMMETRIC; 6],
@@ -51,15 +72,15 @@ fn touchdowns_and_scans_report_the_actual_terrain() {
         horizon: Some(2.0),
     };
     let mut c = recorder();
-    let run = World {
-        params: &params(),
-        plant: &hop_sim::Plant::Ball,
-        ground: &actual,
-        disturbances: &Disturbances::default(),
-        config: &config(6, 1e-3),
-        sensing: &sensing,
-    }
-    .run(Apex::new(0.2, 1.0, 0.5), &mut c);
+    let run = sensed_run(
+        &hop_sim::Plant::Ball,
+        &actual,
+        &Disturbances::default(),
+        6,
+        &sensing,
+        Apex::new(0.2, 1.0, 0.5),
+        &mut c,
+    );
     let touchdowns: Vec<_> = run.apexes.iter().filter_map(|a| a.touchdown).collect();
     assert!(touchdowns.len() >= 3, "{:?}", run.outcome);
     let felt: Vec<_> = c
@@ -119,15 +140,15 @@ fn a_scan_looks_ahead_and_at_rest_both_ways() {
     ] as [(Apex, [f64; 2]); 3]
     {
         let mut c = recorder();
-        let run = World {
-            params: &params(),
-            plant: &hop_sim::Plant::Ball,
-            ground: &actual,
-            disturbances: &Disturbances::default(),
-            config: &config(3, 1e-3),
-            sensing: &sensing,
-        }
-        .run(start, &mut c);
+        let run = sensed_run(
+            &hop_sim::Plant::Ball,
+            &actual,
+            &Disturbances::default(),
+            3,
+            &sensing,
+            start,
+            &mut c,
+        );
         let spans: Vec<_> = c
             .seen
             .iter()
@@ -172,18 +193,18 @@ fn sensing_changes_nothing_of_the_run() {
         &config(6, 1e-3),
     );
     let mut c = recorder();
-    let sensed = World {
-        params: &params(),
-        plant: &hop_sim::Plant::Ball,
-        ground: &actual,
-        disturbances: &disturbances,
-        config: &config(6, 1e-3),
-        sensing: &Sensing {
+    let sensed = sensed_run(
+        &hop_sim::Plant::Ball,
+        &actual,
+        &disturbances,
+        6,
+        &Sensing {
             touchdown: true,
             horizon: Some(1.5),
         },
-    }
-    .run(start, &mut c);
+        start,
+        &mut c,
+    );
     assert_eq!(plain, sensed);
     // The sensed heights are noisy (s_z = 0.01) yet near the truth.
     let errors: Vec<f64> = c
@@ -230,15 +251,15 @@ fn a_slip_feels_the_ground_under_its_foot() {
         hops: 0,
         seen: Vec::new(),
     };
-    let run = World {
-        params: &params(),
-        plant: &hop_sim::Plant::Slip(slip),
-        ground: &actual,
-        disturbances: &Disturbances::default(),
-        config: &config(6, 1e-3),
-        sensing: &sensing,
-    }
-    .run(Apex::new(0.2, 1.0, 0.5), &mut c);
+    let run = sensed_run(
+        &hop_sim::Plant::Slip(slip),
+        &actual,
+        &Disturbances::default(),
+        6,
+        &sensing,
+        Apex::new(0.2, 1.0, 0.5),
+        &mut c,
+    );
     let feet: Vec<_> = run
         .apexes
         .iter()
