@@ -1,15 +1,15 @@
 //! The prepares graph of the e2e terrain's 960 policies and its parts: the whole construction on
 //! one thread and on all, the per-policy goal grids (certified and exhaustive), the witness search
-//! of the searched pairs of a few sources (fast and reference), and the repair of one section's
-//! edges (`edges_between`).
+//! of the searched pairs of a few sources (fast and reference), the repair of one section's
+//! edges (`edges_between`) and a repair's merge of the kept and the searched edges.
 
 use std::hint::black_box;
 use std::time::Duration;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use hop_dynamics::Params;
 use hop_graph::search::{GoalGrid, PairWork, SearchGrid, witness, witness_reference};
-use hop_graph::{GraphOptions, build, edges_between};
+use hop_graph::{Edge, GraphOptions, GraphStats, PreparesGraph, build, edges_between};
 use hop_regions::{GenerationParams, Model, Policy, generate};
 
 fn world() -> (Model, Vec<Policy>) {
@@ -132,12 +132,40 @@ fn repair(c: &mut Criterion) {
     });
 }
 
+/// A repair's merge: the edges of every eighth source searched again, the others kept, merged
+/// and indexed (`PreparesGraph::from_sorted_runs`).
+fn merge(c: &mut Criterion) {
+    let (model, policies) = world();
+    let graph = build(&model, &policies, &GraphOptions::default(), &|| {});
+    let (fresh, kept): (Vec<Edge>, Vec<Edge>) = graph.edges().iter().partition(|e| e.from % 8 == 0);
+    c.bench_function(&format!("merge_{}_edges", graph.edges().len()), |b| {
+        b.iter_batched(
+            || {
+                let mut first = Vec::with_capacity(kept.len() + kept.len() / 2);
+                first.extend_from_slice(&kept);
+                (first, fresh.clone())
+            },
+            |(first, second)| {
+                PreparesGraph::from_sorted_runs(
+                    policies.len(),
+                    first,
+                    second,
+                    GraphStats::default(),
+                )
+                .edges()
+                .len()
+            },
+            BatchSize::LargeInput,
+        )
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default()
         .sample_size(10)
         .warm_up_time(Duration::from_millis(100))
         .measurement_time(Duration::from_secs(3));
-    targets = graph_build, goal_grids, witness_search, repair
+    targets = graph_build, goal_grids, witness_search, repair, merge
 }
 criterion_main!(benches);

@@ -330,14 +330,28 @@ fn two_sorted_runs_make_the_graph_of_their_union() {
         }
         let merged = PreparesGraph::from_sorted_runs(w.policies.len(), first, second, stats);
         assert_eq!(merged, w.graph, "share {share}");
-        for j in 0..w.policies.len() {
-            assert!(
-                merged
-                    .preparing(j)
-                    .map(bits)
-                    .eq(w.graph.preparing(j).map(bits))
-            );
-        }
+        assert_index_is_the_edges_by_target(&merged, &format!("share {share}"));
+    }
+    // A repair's runs: every edge of some sources searched again, the rest kept (the two halves
+    // of the merge split at a source, so whole runs of one source in either list matter).
+    for every in [1, 2, 3, 7, 50] {
+        let (second, first): (Vec<Edge>, Vec<Edge>) =
+            w.graph.edges().iter().partition(|e| e.from % every == 0);
+        let merged = PreparesGraph::from_sorted_runs(w.policies.len(), first, second, stats);
+        assert_eq!(merged.edges(), w.graph.edges(), "every {every}");
+        assert_index_is_the_edges_by_target(&merged, &format!("every {every}"));
+    }
+}
+
+/// `preparing(j)` lists the edges into `j` in edge order (checked against a filter of the edges,
+/// not against another index).
+fn assert_index_is_the_edges_by_target(graph: &PreparesGraph, what: &str) {
+    for j in 0..graph.policy_count() {
+        let filtered = graph.edges().iter().filter(|e| e.to == j).map(bits);
+        assert!(
+            graph.preparing(j).map(bits).eq(filtered),
+            "{what}: into {j}"
+        );
     }
 }
 
