@@ -489,12 +489,17 @@ fn splice(
     // section, widened by the clearance scale): copied unless a change higher than the lower
     // section lies there.
     let reads: Vec<Option<Interval>> = policies.iter().map(source_reads).collect();
+    // Each policy's section span and height, read per pair (a policy is large; these are not).
+    let geometry: Vec<(Interval, Real)> = policies
+        .iter()
+        .map(|q| (q.section().span(), q.section().height))
+        .collect();
     let touched = |i: usize, j: usize| {
-        let (Some(r), Some(q)) = (reads[i], policies.get(j)) else {
+        let (Some(r), Some(&(span_j, height_j))) = (reads[i], geometry.get(j)) else {
             return false;
         };
-        let low = policies[i].section().height.min(q.section().height);
-        let span = r.hull(&q.section().span());
+        let low = geometry[i].1.min(height_j);
+        let span = r.hull(&span_j);
         let (lo, hi) = (span.lo - PAIR_MARGIN, span.hi + PAIR_MARGIN);
         changed
             .iter()
@@ -532,20 +537,24 @@ fn splice(
     // The old edges that stand, copied while the searches run.
     // Room for the searched edges too (merged into this allocation): a repair finds about as
     // many as it drops; beyond half the old count the merge grows it once.
+    // Source by source (the old edges are sorted by source): a source searched again or gone
+    // drops its whole run.
     let kept_edges = || -> Vec<Edge> {
         let old_edges = old.graph.edges();
         let mut kept = Vec::with_capacity(old_edges.len() + old_edges.len() / 2);
-        kept.extend(old_edges.iter().filter_map(|e| {
-            let (from, to) = (
-                old_to_new.get(e.from)?.as_ref()?,
-                old_to_new.get(e.to)?.as_ref()?,
-            );
-            (!redo_out[*from] && !redo_in[*to] && !touched(*from, *to)).then_some(Edge {
-                from: *from,
-                to: *to,
-                ..*e
-            })
-        }));
+        let mut rest = old_edges;
+        while let Some(first) = rest.first() {
+            let (run, tail) = rest.split_at(rest.partition_point(|e| e.from == first.from));
+            rest = tail;
+            let from = old_to_new.get(first.from).copied().flatten();
+            let Some(from) = from.filter(|&i| !redo_out[i]) else {
+                continue;
+            };
+            kept.extend(run.iter().filter_map(|e| {
+                let to = old_to_new.get(e.to).copied().flatten()?;
+                (!redo_in[to] && !touched(from, to)).then_some(Edge { from, to, ..*e })
+            }));
+        }
         kept
     };
     // The pairs to search. From a policy with new regions: every target. From the others: every
