@@ -53,8 +53,7 @@
 //! that holds an axis-aligned rectangle of `2 w_yd / n` by `2 w_z / n` (twice the cell of `i`'s
 //! grid, `w` the goal box's widths) holds a node, so such an intersection is never missed.
 
-use std::cell::RefCell;
-use std::rc::Rc;
+use std::cell::{Ref, RefCell};
 use std::sync::Arc;
 
 use hop_dynamics::{Apex, Interval, Real, Vector2};
@@ -197,7 +196,7 @@ pub struct GoalGrid {
     /// the policies of a [`MarkKey`]).
     prefix: Arc<[u32]>,
     /// The travel times `T(z*)` of the grid's rows, per target surface height (its bits).
-    times: RefCell<Vec<(u64, Rc<[Real]>)>>,
+    times: RefCell<Vec<(u64, Box<[Real]>)>>,
     /// `Policy::goal_velocity_contains` of each node once known ([`UNKNOWN`], [`NO`], [`YES`]):
     /// it depends on the node only, and the searches towards every target score the same nodes.
     /// The certification fills it where it decides (a cell or node whose margin exceeds its
@@ -432,18 +431,27 @@ impl GoalGrid {
         (Interval::new(yd_lo, yd_hi), Interval::new(z_lo, z_hi))
     }
 
-    /// The travel times `T(z*)` of the rows towards `bounds`' target surface (cached).
-    fn travel_times(&self, bounds: &Bounds) -> Rc<[Real]> {
+    /// The travel times `T(z*)` of the rows towards `bounds`' target surface (tabulated once
+    /// per surface height, then borrowed).
+    fn travel_times(&self, bounds: &Bounds) -> Ref<'_, [Real]> {
         let key = bounds.to_surface.to_bits();
-        let mut cache = self.times.borrow_mut();
-        if let Some((_, t)) = cache.iter().find(|(k, _)| *k == key) {
-            return Rc::clone(t);
-        }
-        let t: Rc<[Real]> = (0..self.n)
-            .map(|c| bounds.travel_time(self.node(0, c).1))
-            .collect();
-        cache.push((key, Rc::clone(&t)));
-        t
+        let known = self.times.borrow().iter().position(|(k, _)| *k == key);
+        let index = known.unwrap_or_else(|| {
+            let t = self
+                .z_nodes
+                .iter()
+                .map(|&z| bounds.travel_time(z))
+                .collect();
+            let mut cache = self.times.borrow_mut();
+            cache.push((key, t));
+            cache.len() - 1
+        });
+        Ref::map(self.times.borrow(), |cache| &*cache[index].1)
+    }
+
+    /// `z*` of the first and the last row of `rect`.
+    fn row_ends(&self, rect: Rect) -> [Real; 2] {
+        [self.z_nodes[rect.c0], self.z_nodes[rect.c1 - 1]]
     }
 
     /// Grid spacing in `yd*` and `z*`.
@@ -902,66 +910,18 @@ pub(crate) fn witness_with(
         let (c0, c1) = grid.index_range(grid.z, domain_box.z)?;
         let rect = Rect { a0, a1, c0, c1 };
         work.bounded += 1;
-        let times = grid.travel_times(&bounds);
-        let (bound, full) = rect_bound_full(grid, &bounds, &times, rect, false)?;
-        Some((bounds, times, Pending { bound, rect, full }))
+        // The rows' travel times only once the top rectangle holds some promise (`travel_time`
+        // is a function: the table's entries are these bits).
+        let ends = grid.row_ends(rect).map(|z| bounds.travel_time(z));
+        let (bound, full) = rect_bound_with(grid, &bounds, ends, rect, false)?;
+        Some((bounds, Pending { bound, rect, full }))
     })();
-    let Some((bounds, times, top)) = top else {
+    let Some((bounds, top)) = top else {
         work.rejected_closed_form = true;
         return None;
     };
-    // Depth first, the more promising half first; a rectangle is dropped when its bound is
-    // within the tolerance of the best node found so far.
-    let stack = &mut scratch.stack;
-    stack.clear();
-    stack.push(top);
-    let mut best: Option<(Witness, usize)> = None;
-    while let Some(Pending { bound, rect, full }) = stack.pop() {
-        if best.is_some_and(|(b, _)| bound <= b.depth + DEPTH_TOLERANCE) {
-            continue;
-        }
-        if rect.is_node() {
-            let (yd, z) = grid.node(rect.a0, rect.c0);
-            // The reference's nodes: those inside the domain box.
-            if !(domain_box.yd.contains(yd) && domain_box.z.contains(z)) {
-                continue;
-            }
-            work.exact_tests += 1;
-            let (a, c) = (rect.a0, rect.c0);
-            let goal = |x: &Apex| grid.goal_contains_at(model, from, a, c, x);
-            // A node below the best's depth cannot beat it (`beats`).
-            let floor = best.map_or(Real::NEG_INFINITY, |(b, _)| b.depth);
-            if let Some(w) = try_node_with(model, from, to, yd, z, floor, goal) {
-                let index = a * grid.n + c;
-                if beats(&w, index, &best) {
-                    best = Some((w, index));
-                }
-            }
-            continue;
-        }
-        let [h0, h1] = rect.split();
-        work.bounded += 2;
-        let pending = |half: Rect, (bound, full): (Real, bool)| Pending {
-            bound,
-            rect: half,
-            full,
-        };
-        let first = rect_bound_full(grid, &bounds, &times, h0, full).map(|b| pending(h0, b));
-        let second = rect_bound_full(grid, &bounds, &times, h1, full).map(|b| pending(h1, b));
-        match (first, second) {
-            (Some(x), Some(y)) if x.bound > y.bound => {
-                stack.push(y);
-                stack.push(x);
-            }
-            (Some(x), Some(y)) => {
-                stack.push(x);
-                stack.push(y);
-            }
-            (Some(x), None) | (None, Some(x)) => stack.push(x),
-            (None, None) => {}
-        }
-    }
-    let (found, _) = best?;
+    let times = grid.travel_times(&bounds);
+    let (found, _) = branch_and_bound(model, from, to, grid, &bounds, &times, top, work, scratch)?;
     // The refinement: the same candidates as the reference, the hopeless ones skipped (all of
     // them when the bound over the refined cell promises nothing deeper).
     let (d_yd, d_z) = grid.cell();
@@ -1035,6 +995,82 @@ pub(crate) fn witness_with(
     Some(top.map_or(found, |(w, _)| w))
 }
 
+/// The branch and bound over the nodes of `from`'s grid in the rectangle `top` (those near
+/// `to`'s domain box), `times` the rows' travel times: the best node (deepest, then first in
+/// index order) and its index, `None` when no node passes [`try_node`]. Depth first, the more
+/// promising half first; a rectangle is dropped when its bound is within the tolerance of the
+/// best node found so far. A function of its own: inlined into [`witness_with`], the loop
+/// compiled to more instructions.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn branch_and_bound(
+    model: &Model,
+    from: &Policy,
+    to: &Policy,
+    grid: &GoalGrid,
+    bounds: &Bounds,
+    times: &[Real],
+    top: Pending,
+    work: &mut PairWork,
+    scratch: &mut Scratch,
+) -> Option<(Witness, usize)> {
+    let domain_box = to.domain_box()?;
+    let stack = &mut scratch.stack;
+    stack.clear();
+    stack.push(top);
+    let mut best: Option<(Witness, usize)> = None;
+    // A rectangle whose bound is at most this holds nothing that counts: `best`'s depth plus
+    // the tolerance (none while there is no best).
+    let mut cut = Real::NEG_INFINITY;
+    while let Some(Pending { bound, rect, full }) = stack.pop() {
+        if bound <= cut {
+            continue;
+        }
+        if rect.is_node() {
+            let (yd, z) = grid.node(rect.a0, rect.c0);
+            // The reference's nodes: those inside the domain box.
+            if !(domain_box.yd.contains(yd) && domain_box.z.contains(z)) {
+                continue;
+            }
+            work.exact_tests += 1;
+            let (a, c) = (rect.a0, rect.c0);
+            let goal = |x: &Apex| grid.goal_contains_at(model, from, a, c, x);
+            // A node below the best's depth cannot beat it (`beats`).
+            let floor = best.map_or(Real::NEG_INFINITY, |(b, _)| b.depth);
+            if let Some(w) = try_node_with(model, from, to, yd, z, floor, goal) {
+                let index = a * grid.n + c;
+                if beats(&w, index, &best) {
+                    best = Some((w, index));
+                    cut = w.depth + DEPTH_TOLERANCE;
+                }
+            }
+            continue;
+        }
+        let [h0, h1] = rect.split();
+        work.bounded += 2;
+        let pending = |half: Rect, (bound, full): (Real, bool)| Pending {
+            bound,
+            rect: half,
+            full,
+        };
+        let first = rect_bound_full(grid, bounds, times, h0, full).map(|b| pending(h0, b));
+        let second = rect_bound_full(grid, bounds, times, h1, full).map(|b| pending(h1, b));
+        match (first, second) {
+            (Some(x), Some(y)) if x.bound > y.bound => {
+                stack.push(y);
+                stack.push(x);
+            }
+            (Some(x), Some(y)) => {
+                stack.push(x);
+                stack.push(y);
+            }
+            (Some(x), None) | (None, Some(x)) => stack.push(x),
+            (None, None) => {}
+        }
+    }
+    best
+}
+
 /// The bound of a rectangle, `None` when it holds no velocity-feasible node or the closed forms
 /// exclude it, and whether every node of `rect` is marked (`full` says so already: a half of a
 /// full rectangle is full, no count needed).
@@ -1043,6 +1079,19 @@ fn rect_bound_full(
     grid: &GoalGrid,
     bounds: &Bounds,
     times: &[Real],
+    rect: Rect,
+    full: bool,
+) -> Option<(Real, bool)> {
+    let ends = [times[rect.c0], times[rect.c1 - 1]];
+    rect_bound_with(grid, bounds, ends, rect, full)
+}
+
+/// [`rect_bound_full`] with the travel times of `rect`'s first and last rows given.
+#[inline(always)]
+fn rect_bound_with(
+    grid: &GoalGrid,
+    bounds: &Bounds,
+    ends: [Real; 2],
     rect: Rect,
     full: bool,
 ) -> Option<(Real, bool)> {
@@ -1056,12 +1105,12 @@ fn rect_bound_full(
     if rect.is_node() {
         let (yd, z) = grid.node(rect.a0, rect.c0);
         return bounds
-            .depth_bound_point(yd, z, times[rect.c0])
+            .depth_bound_point(yd, z, ends[0])
             .map(|bound| (bound, full));
     }
     let (yd, z) = grid.hull(rect);
     bounds
-        .depth_bound_with(yd, z, (times[rect.c0], times[rect.c1 - 1]))
+        .depth_bound_with(yd, z, (ends[0], ends[1]))
         .map(|bound| (bound, full))
 }
 
