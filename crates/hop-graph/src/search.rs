@@ -900,23 +900,13 @@ pub(crate) fn witness_with(
     work: &mut PairWork,
     scratch: &mut Scratch,
 ) -> Option<Witness> {
-    let Some(domain_box) = to.domain_box() else {
-        work.rejected_closed_form = true;
-        return None;
-    };
-    let top = (|| {
-        let bounds = Bounds::new(model, from, to, grid.free_liftoff)?;
-        let (a0, a1) = grid.index_range(grid.yd, domain_box.yd.intersect(&bounds.speed)?)?;
-        let (c0, c1) = grid.index_range(grid.z, domain_box.z)?;
-        let rect = Rect { a0, a1, c0, c1 };
-        work.bounded += 1;
-        // The rows' travel times only once the top rectangle holds some promise (`travel_time`
-        // is a function: the table's entries are these bits).
-        let ends = grid.row_ends(rect).map(|z| bounds.travel_time(z));
-        let (bound, full) = rect_bound_with(grid, &bounds, ends, rect, false)?;
-        Some((bounds, Pending { bound, rect, full }))
-    })();
-    let Some((bounds, top)) = top else {
+    let bounds = to
+        .domain_box()
+        .and_then(|_| Bounds::new(model, from, to, grid.free_liftoff));
+    let top = bounds
+        .as_ref()
+        .and_then(|bounds| top_rect(grid, bounds, to, work));
+    let (Some(bounds), Some(top)) = (bounds, top) else {
         work.rejected_closed_form = true;
         return None;
     };
@@ -993,6 +983,21 @@ pub(crate) fn witness_with(
         }
     }
     Some(top.map_or(found, |(w, _)| w))
+}
+
+/// The rectangle of `grid`'s nodes near `to`'s domain box (and its speed range) with its bound,
+/// `None` when the bound excludes it (one rectangle bounded). The rows' travel times at its ends
+/// are computed directly: the table of every row's comes only once this passes (`travel_time`
+/// is a function: the table holds the same bits).
+fn top_rect(grid: &GoalGrid, bounds: &Bounds, to: &Policy, work: &mut PairWork) -> Option<Pending> {
+    let domain_box = to.domain_box()?;
+    let (a0, a1) = grid.index_range(grid.yd, domain_box.yd.intersect(&bounds.speed)?)?;
+    let (c0, c1) = grid.index_range(grid.z, domain_box.z)?;
+    let rect = Rect { a0, a1, c0, c1 };
+    work.bounded += 1;
+    let ends = grid.row_ends(rect).map(|z| bounds.travel_time(z));
+    let (bound, full) = rect_bound_with(grid, bounds, ends, rect, false)?;
+    Some(Pending { bound, rect, full })
 }
 
 /// The branch and bound over the nodes of `from`'s grid in the rectangle `top` (those near
