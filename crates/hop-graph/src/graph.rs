@@ -414,21 +414,24 @@ fn edge(from: &Policy, to: usize, target: &Policy, w: Witness) -> Edge {
 }
 
 /// What a policy's domain, its safety depth and its part of the witness search depend on: the
-/// section, the speed range, the energy range and the minimum height (bits).
-type DomainKey = (usize, [u64; 5]);
+/// section, the speed range, the energy range and the minimum height (bits). Fields, not an
+/// array: an array of the bits compared through a `memcmp` call, once per searched target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct DomainKey {
+    section: usize,
+    speed: (u64, u64),
+    energy: (u64, u64),
+    min_height: u64,
+}
 
 fn domain_key(p: &Policy) -> DomainKey {
     let (v, e) = (p.speed_in(), p.energy());
-    (
-        p.section().index,
-        [
-            v.lo.to_bits(),
-            v.hi.to_bits(),
-            e.lo.to_bits(),
-            e.hi.to_bits(),
-            p.min_height().to_bits(),
-        ],
-    )
+    DomainKey {
+        section: p.section().index,
+        speed: (v.lo.to_bits(), v.hi.to_bits()),
+        energy: (e.lo.to_bits(), e.hi.to_bits()),
+        min_height: p.min_height().to_bits(),
+    }
 }
 
 /// The edges from every policy of `sources` to those of `targets`, in parallel over the sources,
