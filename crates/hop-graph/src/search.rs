@@ -501,35 +501,12 @@ impl GoalGrid {
         if !(w > 0.0) {
             return want.contains(range.lo).then_some((0, self.n));
         }
-        let lo = floor_for_index((want.lo - range.lo) / w * n - 0.5) - 1.0;
-        let hi = ceil_for_index((want.hi - range.lo) / w * n - 0.5) + 2.0;
+        let lo = ((want.lo - range.lo) / w * n - 0.5).floor() - 1.0;
+        let hi = ((want.hi - range.lo) / w * n - 0.5).ceil() + 2.0;
         let lo = lo.clamp(0.0, n) as usize;
         let hi = hi.clamp(0.0, n) as usize;
         (lo < hi).then_some((lo, hi))
     }
-}
-
-/// `x.floor()` for [`GoalGrid::index_range`] without the library call that `f64::floor` is on
-/// the baseline x86-64 target (a pair's search made four): exact for `|x| < 2^63` (truncated
-/// towards zero, then one less below a negative `x`) and for NaN; beyond, a value of the same
-/// sign at least `2^63` in magnitude, which the index range clamps as it clamps `x`.
-#[inline]
-fn floor_for_index(x: Real) -> Real {
-    if x.is_nan() {
-        return x;
-    }
-    let t = x as i64 as Real;
-    if t > x { t - 1.0 } else { t }
-}
-
-/// `x.ceil()` for [`GoalGrid::index_range`], as [`floor_for_index`] is `x.floor()`.
-#[inline]
-fn ceil_for_index(x: Real) -> Real {
-    if x.is_nan() {
-        return x;
-    }
-    let t = x as i64 as Real;
-    if t < x { t + 1.0 } else { t }
 }
 
 /// The candidate apex for `(yd*, z*)`, or `None` when the `y*` intervals do not meet.
@@ -1262,53 +1239,6 @@ mod tests {
             compared > 20_000 && some > 1_000,
             "{compared} compared, {some} bounded"
         );
-    }
-
-    /// The index range's floor and ceiling are `f64`'s wherever they can matter: exactly on
-    /// finite values below `2^63` (signed zeros aside) and NaN, clamped alike beyond.
-    #[test]
-    fn index_floor_and_ceiling_are_the_library_ones() {
-        let mut values = vec![
-            0.0,
-            -0.0,
-            0.5,
-            -0.5,
-            1.0,
-            -1.0,
-            1.5,
-            -1.5,
-            63.5,
-            64.0,
-            -2.0,
-            1e15 + 0.5,
-            -1e18 - 0.5,
-        ];
-        values.extend((-2000..2000).map(|i| i as Real * 0.0371));
-        values.extend([
-            Real::EPSILON,
-            -Real::EPSILON,
-            4503599627370495.5,
-            -4503599627370495.5,
-        ]);
-        for x in values {
-            assert_eq!(floor_for_index(x), x.floor(), "floor {x}");
-            assert_eq!(ceil_for_index(x), x.ceil(), "ceil {x}");
-        }
-        assert!(floor_for_index(Real::NAN).is_nan() && ceil_for_index(Real::NAN).is_nan());
-        for x in [1e19, -1e19, -1e300, Real::INFINITY, Real::NEG_INFINITY] {
-            let n = 64.0;
-            let (f, c) = (floor_for_index(x), ceil_for_index(x));
-            assert_eq!(
-                (f - 1.0).clamp(0.0, n),
-                (x.floor() - 1.0).clamp(0.0, n),
-                "{x}"
-            );
-            assert_eq!(
-                (c + 2.0).clamp(0.0, n),
-                (x.ceil() + 2.0).clamp(0.0, n),
-                "{x}"
-            );
-        }
     }
 
     /// The marks certified on one policy of a key, given to every policy of the key, hold each
