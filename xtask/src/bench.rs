@@ -1,7 +1,8 @@
 //! `cargo xtask bench`: the performance table of the pipeline (docs/performance.md) for fig9 with
 //! the paper's envelope (960 policies, the case) and with the default one (1,440), and the
 //! 9,264- and 92,544-policy long terrains; `cargo xtask bench --criterion [ARGS]` runs the
-//! criterion benchmarks of the workspace instead.
+//! criterion benchmarks of the workspace instead, `cargo xtask bench --repair [FILE...]` times the
+//! incremental repair of mapping scenarios ([`crate::bench_repair`]).
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -29,6 +30,13 @@ pub struct Args {
     /// Skip the naive (exhaustive reference) construction of the first scenario.
     #[arg(long)]
     no_naive: bool,
+    /// Time the incremental repair against a rebuild on the map changes of mapping scenarios
+    /// instead (default: the eight fig9 variants), with the file's and the paper's envelope.
+    #[arg(long)]
+    repair: bool,
+    /// Rounds per map change of `--repair` (repair and rebuild alternately).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    rounds: u64,
     /// Run the criterion benchmarks instead, with these extra arguments (e.g. `--quick`).
     #[arg(long, num_args = 0.., allow_hyphen_values = true, value_name = "ARGS")]
     criterion: Option<Vec<String>>,
@@ -53,6 +61,9 @@ struct Column {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     if let Some(extra) = &args.criterion {
         return criterion(extra);
+    }
+    if args.repair {
+        return crate::bench_repair::run(&args.files, args.rounds as usize);
     }
     // (file, with the paper's envelope)
     let files: Vec<(PathBuf, bool)> = if args.files.is_empty() {

@@ -541,3 +541,32 @@ fn a_mapping_trace_keeps_the_documented_key_order() {
     assert_eq!(runs[3]["controller"], "mapping");
     assert!(runs[3]["mapping"].as_array().is_some_and(|m| !m.is_empty()));
 }
+
+/// `bench --repair` tabulates a mapping file's repairs with the file's and the paper's envelope,
+/// each equal to its rebuild, and says whether the median meets the target; a round count of 0
+/// is refused by name.
+#[test]
+fn bench_repair_tabulates_both_envelopes_against_the_target() {
+    let out = xtask(&[
+        "bench",
+        "--repair",
+        "--rounds",
+        "1",
+        "scenarios/fig9-off-m20.ron",
+    ]);
+    let t = text(&out);
+    assert!(out.status.success(), "{t}");
+    for want in [
+        "| fig9-off-m20 | file | 1440 |",
+        "| fig9-off-m20 | paper | 960 |",
+        "file envelope: median repair over 1 map changes",
+        "paper envelope: median repair over 1 map changes",
+        "(target under 20.0 ms: ",
+    ] {
+        assert!(t.contains(want), "missing {want:?} in\n{t}");
+    }
+    assert!(!t.contains("| NO |"), "{t}");
+    let out = xtask(&["bench", "--repair", "--rounds", "0"]);
+    assert!(!out.status.success());
+    assert!(text(&out).contains("--rounds"), "{}", text(&out));
+}

@@ -26,6 +26,7 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+mod repair_timing;
 mod sweep;
 
 use std::time::{Duration, Instant};
@@ -50,6 +51,7 @@ use hop_terrain::{PieceSpec, Surface, Terrain};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
+pub use repair_timing::{MapChange, RepairTiming, median, time_repair};
 pub use sweep::{
     FAILURE_KINDS, Knob, MAX_POINTS, MAX_STEPS, MAX_TRIALS, Sweep, SweepOptions, SweepPoint, Tally,
     Vary, check_sweep, failure_kind, perturbed_sensed, sweep, trial_start, value_text, wilson,
@@ -65,6 +67,9 @@ pub enum Error {
     /// The planner could not plan (for example a goal in no feasible goal set).
     #[error("planning: {0}")]
     Planner(hop_planner::Error),
+    /// A repair of the policies and the graph after a map change failed.
+    #[error("repair: {0}")]
+    Mapping(hop_mapping::Error),
     /// A sweep's description is meaningless (the message names the argument).
     #[error("sweep: {0}")]
     Sweep(String),

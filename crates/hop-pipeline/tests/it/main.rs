@@ -382,6 +382,23 @@ fn every_repair_of_a_mapping_run_equals_a_rebuild() {
     }
 }
 
+/// The repair timing of `cargo xtask bench --repair` records the map changes the pipeline's
+/// mapping run makes (the same run) and finds each repair equal to its rebuild, once per round.
+#[test]
+fn the_repair_timing_sees_the_runs_map_changes_and_equal_graphs() {
+    let (p, runs) = scenario("fig9-off-m20");
+    let (run, changes) = p.map_changes().unwrap();
+    let m = runs.mapping.unwrap();
+    assert_eq!(run.outcome, m.run.outcome);
+    let logged = m.log.iter().filter(|h| h.map_changes > 0).count();
+    assert_eq!(changes.len(), logged);
+    let timing = hop_pipeline::time_repair(&p, &changes[0], 2).unwrap();
+    assert!(timing.equal);
+    assert_eq!((timing.repair.len(), timing.rebuild.len()), (2, 2));
+    assert_eq!(timing.stats.regenerated, 186);
+    assert!(timing.repair_median() <= *timing.repair.iter().max().unwrap());
+}
+
 /// Over unknown terrain the observed-only rule scouts at a frontier instead of stepping back:
 /// on the generated terrain of seed 23 the hopper used to hop between y = 1.85 and 2.15 in
 /// front of a hole whose far side its scan did not reach, until it ran out of hops.
