@@ -186,6 +186,15 @@ impl MappingExecutive {
         if log.map_changes == 0 {
             return log;
         }
+        // The last choice's policy, by what survives a repair's renumbering: its section's ends
+        // and its kind and level.
+        let last_policy = self
+            .decisions
+            .last()
+            .copied()
+            .flatten()
+            .and_then(|d| self.network.generated.policies.get(d.policy))
+            .map(|p| (p.section().span(), p.kind(), p.level()));
         let s = &self.setup;
         match repair(&self.network, self.map.terrain(), &s.generation, &s.graph) {
             Ok((network, stats)) => {
@@ -199,7 +208,6 @@ impl MappingExecutive {
                 return log;
             }
         }
-        self.last_priority = None;
         let t = Instant::now();
         let n = &self.network;
         self.plan = hop_planner::plan(
@@ -212,6 +220,17 @@ impl MappingExecutive {
         .ok();
         log.plan_time = t.elapsed();
         log.plan_failed = self.plan.is_none();
+        // Progress is measured against the last choice's priority under the new plan (the old
+        // plan's numbers mean nothing to it): its policy's instance priority, the least value of
+        // its hand-overs; none when that policy is no instance any more.
+        self.last_priority = self.plan.as_ref().and_then(|plan| {
+            let (span, kind, level) = last_policy?;
+            let p =
+                n.generated.policies.iter().find(|p| {
+                    p.section().span() == span && p.kind() == kind && p.level() == level
+                })?;
+            plan.instance(p.id()).map(|i| i.priority)
+        });
         if let Some(plan) = &self.plan {
             self.index = DomainIndex::new(&n.generated.policies, plan, 0.25);
         }

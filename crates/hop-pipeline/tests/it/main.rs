@@ -306,7 +306,11 @@ fn every_mapping_touchdown_lands_on_the_selected_section() {
             landed += 1;
         }
     }
-    assert!(landed >= 10, "{landed} touchdowns");
+    // Every hop of the run lands (8 of them since a replan keeps the executive's memory).
+    assert!(
+        landed >= 7 && landed + 1 >= m.decisions.len(),
+        "{landed} touchdowns"
+    );
 }
 
 /// The mapping executive, checked after every repair against a construction from scratch.
@@ -397,6 +401,41 @@ fn the_repair_timing_sees_the_runs_map_changes_and_equal_graphs() {
     assert_eq!((timing.repair.len(), timing.rebuild.len()), (2, 2));
     assert_eq!(timing.stats.regenerated, 186);
     assert!(timing.repair_median() <= *timing.repair.iter().max().unwrap());
+}
+
+/// A replan keeps the executive's memory of its last choice (that policy's priority under the new
+/// plan): on fig9-off-m20's file with the map off by +0.2 m over [7.4, 8.5] instead (a step the
+/// map misses), each apex's 1 m scan reached a few mm farther into the step, each a map change and
+/// a replan that forgot the last choice, and the hopper hopped between y = 6.76 and 7.13 until it
+/// ran out of hops.
+#[test]
+fn a_replan_keeps_the_executives_memory_of_its_last_choice() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig9-off-m20.ron");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace(
+            "Ground(start: 0.0, end: 1.0, height: -0.2),     // actual: -0.2 m off the map\n        Ground(start: 1.0, end: 1.75, height: 0.0),",
+            "Ground(start: 0.0, end: 1.75, height: 0.0),",
+        )
+        .replacen(
+            "Ground(start: 7.0, end: 8.5, height: 0.0),     // 6 sections\n        Ground(start: 8.5",
+            "Ground(start: 7.0, end: 7.4, height: 0.0),\n        Ground(start: 7.4, end: 8.5, height: 0.2),\n        Ground(start: 8.5",
+            1,
+        );
+    let scenario = hop_scenario::load("step-missed.ron", &text).unwrap();
+    let pieces = |t: &hop_terrain::Terrain| -> Vec<_> {
+        t.pieces().iter().map(|p| (p.start, p.height)).collect()
+    };
+    let (actual, sensed) = (pieces(&scenario.actual), pieces(&scenario.sensed));
+    assert!(
+        actual.contains(&(7.4, 0.2)) && actual.contains(&(0.0, 0.0)),
+        "{actual:?}"
+    );
+    assert!(!sensed.contains(&(7.4, 0.2)), "{sensed:?}");
+    let mut p = prepare(scenario, &GraphOptions::default(), &|| {}).unwrap();
+    let m = p.simulate().mapping.unwrap();
+    assert_eq!(m.run.outcome, Outcome::ReachedGoal, "{:?}", m.run.outcome);
+    assert!(m.run.hops() <= 15, "{} hops", m.run.hops());
 }
 
 /// Over unknown terrain the observed-only rule scouts at a frontier instead of stepping back:
