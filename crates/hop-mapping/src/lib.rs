@@ -37,7 +37,9 @@ mod map;
 mod repair;
 
 pub use executive::{HopLog, MappingExecutive, MappingSetup};
-pub use map::{Change, HEIGHT_ROUND_OFF, Map, MapOptions, differences, unknown_map};
+pub use map::{
+    BOUNDARY_CREEP, Change, HEIGHT_ROUND_OFF, Map, MapOptions, differences, unknown_map,
+};
 pub use repair::{Network, RepairStats, reach, repair};
 
 /// What can go wrong while mapping.

@@ -34,6 +34,11 @@ use crate::{Error, Result};
 /// Shorter pieces than this are dropped when the map is rewritten, m.
 const SLIVER: Real = 1e-9;
 
+/// How far a correction must move the boundary between two mapped pieces to change the map, m:
+/// a scan's end that creeps less than this from one apex to the next writes nothing, so a
+/// boundary of the map can lie up to this far from where the ground changes.
+pub const BOUNDARY_CREEP: Real = 1e-3;
+
 /// The smallest height difference that counts as a change, m, whatever the tolerance: the felt
 /// height `z_v - l0` of a touchdown is the ground's only to round-off (`0.1 + 0.4 - 0.4` is
 /// `0.09999999999999998`), and with a tolerance of 0 every touchdown wrote a step of 1e-17 m,
@@ -265,6 +270,20 @@ impl Map {
                 && !(cell && self.pieces.get(i + 1).is_some_and(|q| level(p, q)))
             {
                 b = p.end;
+            }
+            // A correction that only moves the boundary with a neighbour already at the seen
+            // height, by less than `BOUNDARY_CREEP`, is no change: a scan whose end creeps a few
+            // micrometres farther into a wrong prior at every apex made a repair and a replan of
+            // each.
+            let after = self.pieces.get(i + 1);
+            let extends = |q: Option<&PieceSpec>| q.is_some_and(|q| !differs(q));
+            if b - a < BOUNDARY_CREEP
+                && ((a <= p.start + SLIVER && extends(before))
+                    || (b >= p.end - SLIVER && extends(after)))
+            {
+                out.push(*p);
+                cells.push(cell);
+                continue;
             }
             if a - p.start > SLIVER {
                 out.push(PieceSpec { end: a, ..*p });

@@ -302,3 +302,43 @@ fn a_zero_tolerance_ignores_round_off() {
     assert_eq!(map.pieces(), &[PieceSpec::ground(0.0, 2.0, 0.1)]);
     assert_eq!(map.observe(&touchdown(0.1 + 1e-6), footprint).len(), 1);
 }
+
+/// A scan whose end creeps less than `BOUNDARY_CREEP` past the last one's into a wrong prior
+/// changes nothing (on fig9-off-m20 with a 0.5 m scan each apex's scan reached a few
+/// micrometres farther, 13 map changes of 182 policies each, 32 hops instead of 12); one that
+/// reaches farther still corrects the map, and so does a short piece seen at another height.
+#[test]
+fn a_scan_end_that_creeps_changes_nothing() {
+    use hop_mapping::BOUNDARY_CREEP;
+    let prior = Terrain::new(&[PieceSpec::ground(0.0, 2.0, 0.0)]).unwrap();
+    let options = MapOptions {
+        tolerance: 0.01,
+        min_piece: 0.25,
+    };
+    let mut map = Map::on_lattice(&prior, &sections(&prior), options).unwrap();
+    let at = |end: f64| scan(vec![PieceSpec::ground(0.2, end, -0.2)]);
+    let point = |y: f64| Interval::new(y, y);
+    assert!(!map.observe(&at(0.7), point).is_empty());
+    let creep = 0.7 + 0.5 * BOUNDARY_CREEP;
+    assert!(
+        map.observe(&at(creep), point).is_empty(),
+        "{:?}",
+        map.pieces()
+    );
+    assert_eq!(map.terrain().height_at(0.7 + 0.4 * BOUNDARY_CREEP), 0.0);
+    let farther = 0.7 + 2.0 * BOUNDARY_CREEP;
+    let changes = map.observe(&at(farther), point);
+    assert_eq!(changes.len(), 1, "{changes:?}");
+    assert_eq!(map.terrain().height_at(0.7 + 1.5 * BOUNDARY_CREEP), -0.2);
+    // A piece shorter than the creep at another height than both neighbours is still written.
+    let bump = PieceSpec::ground(1.5, 1.5 + 0.5 * BOUNDARY_CREEP, 0.3);
+    let seen = Observation::Scan {
+        span: Interval::new(1.4, 1.6),
+        pieces: vec![
+            PieceSpec::ground(1.4, 1.5, 0.0),
+            bump,
+            PieceSpec::ground(bump.end, 1.6, 0.0),
+        ],
+    };
+    assert_eq!(map.observe(&seen, point).len(), 1, "{:?}", map.pieces());
+}
