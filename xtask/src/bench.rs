@@ -116,9 +116,7 @@ fn measure(
 ) -> anyhow::Result<Column> {
     let mut scenario = load_scenario(file)?;
     if paper_envelope {
-        let paper = hop_regions::GenerationParams::paper_envelope();
-        scenario.generation.apex_height = paper.apex_height;
-        scenario.generation.energy_levels = paper.energy_levels;
+        use_paper_envelope(&mut scenario);
         scenario.name = format!("{}-paper", scenario.name);
     }
     reset_peak_memory();
@@ -299,7 +297,16 @@ fn print_table(columns: &[Column], threads: usize) {
     }
 }
 
-fn ratio(a: Duration, b: Duration) -> f64 {
+/// Generates `scenario`'s policies with the paper's envelope (`GenerationParams::paper_envelope`:
+/// its apex heights and energy levels), the rest of its generation parameters kept.
+pub(crate) fn use_paper_envelope(scenario: &mut hop_scenario::Scenario) {
+    let paper = hop_regions::GenerationParams::paper_envelope();
+    scenario.generation.apex_height = paper.apex_height;
+    scenario.generation.energy_levels = paper.energy_levels;
+}
+
+/// `a / b` (a `b` of zero counts as a picosecond).
+pub(crate) fn ratio(a: Duration, b: Duration) -> f64 {
     a.as_secs_f64() / b.as_secs_f64().max(1e-12)
 }
 

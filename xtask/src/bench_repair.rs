@@ -9,7 +9,8 @@ use std::time::Duration;
 use anyhow::Context;
 use hop_pipeline::{Prepared, median, time_repair};
 
-use crate::common::load_scenario;
+use crate::bench::{ratio, use_paper_envelope};
+use crate::common::{load_scenario, seconds};
 
 /// The mapping issue's target for the median repair on the fig9 terrain.
 pub const REPAIR_TARGET: Duration = Duration::from_millis(20);
@@ -55,9 +56,7 @@ pub fn run(files: &[PathBuf], rounds: usize) -> anyhow::Result<()> {
 fn measure(file: &Path, paper: bool, rounds: usize) -> anyhow::Result<Row> {
     let mut scenario = load_scenario(file)?;
     if paper {
-        let envelope = hop_regions::GenerationParams::paper_envelope();
-        scenario.generation.apex_height = envelope.apex_height;
-        scenario.generation.energy_levels = envelope.energy_levels;
+        use_paper_envelope(&mut scenario);
     }
     let prepared = Prepared::new(scenario)?;
     let (run, changes) = prepared
@@ -78,10 +77,6 @@ fn measure(file: &Path, paper: bool, rounds: usize) -> anyhow::Result<Row> {
             .push((timing.repair_median(), timing.rebuild_median()));
     }
     Ok(row)
-}
-
-fn ms(d: Duration) -> String {
-    format!("{:.1} ms", 1e3 * d.as_secs_f64())
 }
 
 fn print(rows: &[Row], rounds: usize) {
@@ -106,10 +101,10 @@ fn print(rows: &[Row], rounds: usize) {
             r.policies,
             r.run,
             r.changes.len(),
-            ms(repair),
-            ms(max),
-            ms(rebuild),
-            repair.as_secs_f64() / rebuild.as_secs_f64().max(1e-12),
+            seconds(repair),
+            seconds(max),
+            seconds(rebuild),
+            ratio(repair, rebuild),
             if r.equal { "yes" } else { "NO" }
         );
     }
@@ -127,8 +122,8 @@ fn print(rows: &[Row], rounds: usize) {
         crate::say!(
             "{envelope} envelope: median repair over {} map changes {} (target under {}: {})",
             repairs.len(),
-            ms(m),
-            ms(REPAIR_TARGET),
+            seconds(m),
+            seconds(REPAIR_TARGET),
             if m < REPAIR_TARGET { "met" } else { "not met" }
         );
     }
