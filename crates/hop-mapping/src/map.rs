@@ -257,6 +257,7 @@ impl Map {
             // (otherwise it joins the neighbouring cell of its height, in `rebuild`).
             let cell = self.cells[i];
             let before = i.checked_sub(1).and_then(|j| self.pieces.get(j));
+            let after = self.pieces.get(i + 1);
             let (rest_before_unseen, rest_after_unseen) =
                 (a <= observed.lo + SLIVER, b >= observed.hi - SLIVER);
             if rest_before_unseen
@@ -267,7 +268,7 @@ impl Map {
             }
             if rest_after_unseen
                 && p.end - b < min_piece
-                && !(cell && self.pieces.get(i + 1).is_some_and(|q| level(p, q)))
+                && !(cell && after.is_some_and(|q| level(p, q)))
             {
                 b = p.end;
             }
@@ -275,7 +276,6 @@ impl Map {
             // height, by less than `BOUNDARY_CREEP`, is no change: a scan whose end creeps a few
             // micrometres farther into a wrong prior at every apex made a repair and a replan of
             // each.
-            let after = self.pieces.get(i + 1);
             let extends = |q: Option<&PieceSpec>| q.is_some_and(|q| !differs(q));
             if b - a < BOUNDARY_CREEP
                 && ((a <= p.start + SLIVER && extends(before))

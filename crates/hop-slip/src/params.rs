@@ -73,6 +73,11 @@ fn range(field: &'static str, i: &Interval) -> Result<()> {
     }
 }
 
+/// What the nominal stiffness and the lower stiffness limit must satisfy: at least the body's
+/// weight per unit of leg length, `k >= m g / l0`.
+const HOLDS_THE_BODY: &str =
+    "must be at least m g / l0 (a softer leg cannot hold the body up at full compression)";
+
 impl SlipParams {
     /// Checks the parameters for the hopper `params`.
     ///
@@ -94,8 +99,7 @@ impl SlipParams {
         if !(self.stiffness >= weight_per_leg) {
             return Err(Error::InvalidParameter {
                 field: "stiffness",
-                expected: "must be at least m g / l0 (a softer leg cannot hold the body up at \
-                           full compression)",
+                expected: HOLDS_THE_BODY,
                 value: self.stiffness,
             });
         }
@@ -113,8 +117,7 @@ impl SlipParams {
         if !(k.lo >= weight_per_leg) {
             return Err(Error::InvalidRange {
                 field: "limits.stiffness",
-                expected: "must be at least m g / l0 (a softer leg cannot hold the body up at \
-                           full compression)",
+                expected: HOLDS_THE_BODY,
                 lo: k.lo,
                 hi: k.hi,
             });
