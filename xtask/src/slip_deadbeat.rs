@@ -9,13 +9,15 @@
 //! and with the SLIP-derived ones (`hop_pipeline::slip_generation`), which change `G_f`; then
 //! with limits derived per energy level and forward-speed band on sections as short as the
 //! band's stance-shift range (`hop_pipeline::slip_banded_generations`), the solved fraction
-//! printed per band.
+//! printed per band; last with one generation per kind, energy level and band whose `U` is a
+//! box of ball controls checked inside the SLIP's joint reach
+//! (`hop_pipeline::slip_reach_generations`, its policies built as they are drawn).
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::bail;
-use hop_regions::{GenerationParams, Model};
+use hop_regions::{GenerationParams, Kind, Model, Policy};
 use hop_sim::Plant;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -55,6 +57,10 @@ pub struct Args {
     figure: Option<PathBuf>,
 }
 
+/// The tolerance of the joint-reach check (`hop_slip::joint_reach`): below the measurement's
+/// default `1e-6`, so that a box passing it is not passed at the margin.
+const REACH_TOLERANCE: f64 = 1e-8;
+
 /// The measurements of one setting.
 struct Measured {
     residuals: Vec<f64>,
@@ -66,53 +72,136 @@ struct Measured {
     pinned: usize,
     /// Per generation: solves, solved.
     by_generation: Vec<(usize, usize)>,
+    /// Per kind, in `Kind::ALL` order: solves, solved.
+    by_kind: [(usize, usize); 6],
+}
+
+/// Where a setting's samples come from: a policy drawn uniformly among those with non-empty
+/// `D` and `G_f`, with the index of its generation.
+trait PolicySource {
+    /// Policies generated (or, when built on demand, candidates).
+    fn generated(&self) -> usize;
+    /// Policies with non-empty `D` and `G_f` (estimated when built on demand).
+    fn usable(&self) -> usize;
+    /// One draw; `None` when there is nothing to draw.
+    fn draw(&mut self, model: &Model, rng: &mut ChaCha8Rng) -> Option<(usize, Policy)>;
+}
+
+/// Every policy of every generation, generated up front.
+struct Generated {
+    usable: Vec<(usize, Policy)>,
+    generated: usize,
+}
+
+impl Generated {
+    /// The policies of `generations` whose kind belongs to it (`bool`: the stopping kinds too).
+    fn new(model: &Model, generations: &[(GenerationParams, bool)]) -> anyhow::Result<Self> {
+        let mut usable = Vec::new();
+        let mut generated = 0;
+        for (i, (g, stops)) in generations.iter().enumerate() {
+            let policies = hop_regions::generate(model, g)?.policies;
+            for p in policies
+                .into_iter()
+                .filter(|p| *stops || !p.kind().is_stop())
+            {
+                generated += 1;
+                if p.domain_box().is_some() && p.goal_box().is_some() {
+                    usable.push((i, p));
+                }
+            }
+        }
+        Ok(Self { usable, generated })
+    }
+}
+
+impl PolicySource for Generated {
+    fn generated(&self) -> usize {
+        self.generated
+    }
+    fn usable(&self) -> usize {
+        self.usable.len()
+    }
+    fn draw(&mut self, _: &Model, rng: &mut ChaCha8Rng) -> Option<(usize, Policy)> {
+        if self.usable.is_empty() {
+            return None;
+        }
+        Some(self.usable[rng.random_range(0..self.usable.len())].clone())
+    }
+}
+
+/// The policies of one kind per generation (`hop_pipeline::slip_reach_generations`), built
+/// when drawn: a section drawn uniformly over all generations' sections, its policy built, and
+/// drawn again while its `D` or `G_f` is empty (rejection keeps the draw uniform over the
+/// usable policies).
+struct OnDemand<'a> {
+    generations: &'a [hop_pipeline::ReachGeneration],
+    sections: Vec<(usize, hop_regions::Section)>,
+    built: usize,
+    accepted: usize,
+}
+
+impl<'a> OnDemand<'a> {
+    fn new(model: &Model, generations: &'a [hop_pipeline::ReachGeneration]) -> Self {
+        let sections = generations
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.reach.is_some())
+            .flat_map(|(i, r)| {
+                hop_regions::sections(model, &r.generation)
+                    .0
+                    .into_iter()
+                    .map(move |s| (i, s))
+            })
+            .collect();
+        Self {
+            generations,
+            sections,
+            built: 0,
+            accepted: 0,
+        }
+    }
+}
+
+/// Draws of [`OnDemand`] before it gives up (every policy's `D` or `G_f` empty).
+const MAX_DRAWS: usize = 100_000;
+
+impl PolicySource for OnDemand<'_> {
+    fn generated(&self) -> usize {
+        self.sections.len()
+    }
+    fn usable(&self) -> usize {
+        if self.built == 0 {
+            return 0;
+        }
+        (self.sections.len() as f64 * self.accepted as f64 / self.built as f64).round() as usize
+    }
+    fn draw(&mut self, model: &Model, rng: &mut ChaCha8Rng) -> Option<(usize, Policy)> {
+        if self.sections.is_empty() {
+            return None;
+        }
+        for _ in 0..MAX_DRAWS {
+            let (i, section) = self.sections[rng.random_range(0..self.sections.len())];
+            let r = &self.generations[i];
+            let g = &r.generation;
+            let p = g.policy(model, g.envelope(), 0, section, r.kind, 0);
+            self.built += 1;
+            if p.domain_box().is_some() && p.goal_box().is_some() {
+                self.accepted += 1;
+                return Some((i, p));
+            }
+        }
+        None
+    }
 }
 
 fn measure(
     scenario: &hop_scenario::Scenario,
     slip: &hop_slip::SlipParams,
-    generations: &[(GenerationParams, bool)],
+    generations: usize,
+    source: &mut dyn PolicySource,
     args: &Args,
 ) -> anyhow::Result<Measured> {
     let model = Model::new(scenario.params, &scenario.sensed);
-    let generated = generations
-        .iter()
-        .map(|(g, stops)| Ok((hop_regions::generate(&model, g)?, *stops)))
-        .collect::<anyhow::Result<Vec<_>>>()?;
-    let usable: Vec<_> = generated
-        .iter()
-        .enumerate()
-        .flat_map(|(i, (generated, stops))| {
-            generated
-                .policies
-                .iter()
-                .filter(move |p| *stops || !p.kind().is_stop())
-                .map(move |p| (i, p))
-        })
-        .filter(|(_, p)| p.domain_box().is_some() && p.goal_box().is_some())
-        .collect();
-    let total: usize = generated
-        .iter()
-        .map(|(generated, stops)| {
-            generated
-                .policies
-                .iter()
-                .filter(|p| *stops || !p.kind().is_stop())
-                .count()
-        })
-        .sum();
-    if usable.is_empty() {
-        return Ok(Measured {
-            residuals: Vec::new(),
-            iterations: Vec::new(),
-            seconds: 0.0,
-            skipped: args.samples,
-            policies: 0,
-            generated: total,
-            pinned: 0,
-            by_generation: Vec::new(),
-        });
-    }
     let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
     let params = scenario.params;
     let options = hop_slip::DeadbeatOptions::default();
@@ -121,14 +210,18 @@ fn measure(
         iterations: Vec::with_capacity(args.samples),
         seconds: 0.0,
         skipped: 0,
-        policies: usable.len(),
-        generated: total,
+        policies: 0,
+        generated: 0,
         pinned: 0,
-        by_generation: vec![(0, 0); generations.len()],
+        by_generation: vec![(0, 0); generations],
+        by_kind: [(0, 0); 6],
     };
     let k = slip.limits.stiffness;
     for _ in 0..args.samples {
-        let (from, p) = usable[rng.random_range(0..usable.len())];
+        let Some((from, p)) = source.draw(&model, &mut rng) else {
+            m.skipped += 1;
+            continue;
+        };
         let (Some(x), Some(goal)) = (
             p.sample_domain(&model, &mut rng, 500),
             p.sample_goal(&model, &mut rng, 500),
@@ -154,12 +247,17 @@ fn measure(
             m.pinned += 1;
         }
         m.residuals.push(sol.residual);
+        let kind = Kind::ALL.iter().position(|&k| k == p.kind()).unwrap_or(0);
         m.by_generation[from].0 += 1;
+        m.by_kind[kind].0 += 1;
         if sol.residual <= args.tolerance {
             m.by_generation[from].1 += 1;
+            m.by_kind[kind].1 += 1;
         }
         m.iterations.push(sol.iterations);
     }
+    m.policies = source.usable();
+    m.generated = source.generated();
     Ok(m)
 }
 
@@ -305,32 +403,90 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             (g, b.stops)
         })
         .collect();
-    let settings: [(&str, Vec<(GenerationParams, bool)>); 3] = [
-        ("ball", vec![(ball.clone(), true)]),
-        ("slip-derived", vec![(derived.clone(), true)]),
-        ("slip-banded", banded),
+    let reach = hop_pipeline::slip_reach_generations(
+        &scenario.params,
+        &slip,
+        &ball,
+        args.bands,
+        args.min_section,
+        REACH_TOLERANCE,
+    )?;
+    for r in &reach {
+        let g = &r.generation;
+        match &r.reach {
+            Some(j) => crate::say!(
+                "reach: {} {}: k [{:.3}, {:.3}], theta [{:.3}, {:.3}], shift [{:.4}, {:.4}], scale {}, {} steps checked, sections {:.4} m",
+                band(g),
+                r.kind.name(),
+                j.bounds.k.lo,
+                j.bounds.k.hi,
+                j.bounds.theta.lo,
+                j.bounds.theta.hi,
+                j.bounds.dy.lo,
+                j.bounds.dy.hi,
+                j.scale,
+                j.checked,
+                g.section_length
+            ),
+            None => crate::say!("reach: {} {}: no box passed", band(g), r.kind.name()),
+        }
+    }
+    let names = |generations: &[(GenerationParams, bool)]| -> Vec<String> {
+        generations.iter().map(|(g, _)| band(g)).collect()
+    };
+    let model = Model::new(scenario.params, &scenario.sensed);
+    let single = |g: &GenerationParams| vec![(g.clone(), true)];
+    let mut settings: Vec<(&str, Vec<String>, Box<dyn PolicySource>)> = vec![
+        (
+            "ball",
+            Vec::new(),
+            Box::new(Generated::new(&model, &single(&ball))?),
+        ),
+        (
+            "slip-derived",
+            Vec::new(),
+            Box::new(Generated::new(&model, &single(&derived))?),
+        ),
+        (
+            "slip-banded",
+            names(&banded),
+            Box::new(Generated::new(&model, &banded)?),
+        ),
+        (
+            "slip-reach",
+            reach
+                .iter()
+                .map(|r| format!("{} {}", band(&r.generation), r.kind.name()))
+                .collect(),
+            Box::new(OnDemand::new(&model, &reach)),
+        ),
     ];
-    for (label, generations) in &settings {
+    for (label, names, source) in &mut settings {
         let label = *label;
-        let m = measure(&scenario, &slip, generations, args)?;
+        let m = measure(&scenario, &slip, names.len().max(1), source.as_mut(), args)?;
         crate::say!(
             "{label}: {} policies generated, {} with non-empty D and G_f",
             m.generated,
             m.policies
         );
-        if generations.len() > 1 {
-            for ((g, _), (n, ok)) in generations.iter().zip(&m.by_generation) {
+        if names.len() > 1 {
+            for (name, (n, ok)) in names.iter().zip(&m.by_generation) {
                 if *n == 0 {
-                    crate::say!("  {}: no solves", band(g));
+                    crate::say!("  {name}: no solves");
                 } else {
                     crate::say!(
-                        "  {}: {ok} of {n} solved ({:.1}%)",
-                        band(g),
+                        "  {name}: {ok} of {n} solved ({:.1}%)",
                         100.0 * *ok as f64 / *n as f64
                     );
                 }
             }
         }
+        let per_kind: Vec<String> = Kind::ALL
+            .iter()
+            .zip(&m.by_kind)
+            .map(|(k, (n, ok))| format!("{} {ok} of {n}", k.name()))
+            .collect();
+        crate::say!("{label}: solved per kind: {}", per_kind.join(", "));
         all.push((label, m.residuals.clone()));
         let mut sorted = m.residuals.clone();
         sorted.sort_by(f64::total_cmp);
@@ -378,7 +534,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let series: Vec<(&str, &[f64])> = all.iter().map(|(l, v)| (*l, v.as_slice())).collect();
     let title = format!(
-        "{}: SLIP deadbeat residuals, policy limits U of the ball, SLIP-derived, SLIP per band",
+        "{}: SLIP deadbeat residuals, policy limits U of the ball, SLIP-derived, SLIP per band, SLIP joint reach",
         scenario.name
     );
     let path = args

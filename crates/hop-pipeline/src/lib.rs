@@ -27,6 +27,7 @@
 )]
 
 mod repair_timing;
+mod slip_reach;
 mod sweep;
 
 use std::time::{Duration, Instant};
@@ -52,6 +53,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 pub use repair_timing::{MapChange, RepairTiming, median, time_repair};
+pub use slip_reach::{ReachGeneration, slip_reach_generations};
 pub use sweep::{
     FAILURE_KINDS, Knob, MAX_POINTS, MAX_STEPS, MAX_TRIALS, Sweep, SweepOptions, SweepPoint, Tally,
     Vary, check_sweep, failure_kind, perturbed_sensed, sweep, trial_start, value_text, wilson,
@@ -603,25 +605,7 @@ pub fn slip_banded_generations(
     bands: usize,
     min_section: f64,
 ) -> Result<Vec<BandedGeneration>> {
-    if !(1..=MAX_BANDS).contains(&bands) {
-        return Err(Error::Banded(format!(
-            "bands = {bands}: must be from 1 to {MAX_BANDS}"
-        )));
-    }
-    if !(min_section.is_finite() && min_section > 0.0) {
-        return Err(Error::Banded(format!(
-            "min_section = {}: must be finite and > 0 (m)",
-            hop_scenario::sig(min_section)
-        )));
-    }
-    // Also false for a NaN section length: `clamp` below needs `min_section <= section_length`.
-    if !(min_section <= g.section_length) {
-        return Err(Error::Banded(format!(
-            "min_section = {}: longer than the section length {} m (policies.section_length)",
-            hop_scenario::sig(min_section),
-            hop_scenario::sig(g.section_length)
-        )));
-    }
+    check_bands(g, bands, min_section)?;
     let top = g.forward_speed.hi.max(g.stop_speed);
     let first = (top / bands as f64).max(g.stop_speed).min(top);
     let edges: Vec<f64> = std::iter::once(0.0)
@@ -680,6 +664,31 @@ pub fn slip_banded_generations(
         }
     }
     Ok(out)
+}
+
+/// `bands` in `1..=`[`MAX_BANDS`] and `min_section` finite, positive and at most
+/// `g.section_length` (the banded generations' arguments).
+fn check_bands(g: &GenerationParams, bands: usize, min_section: f64) -> Result<()> {
+    if !(1..=MAX_BANDS).contains(&bands) {
+        return Err(Error::Banded(format!(
+            "bands = {bands}: must be from 1 to {MAX_BANDS}"
+        )));
+    }
+    if !(min_section.is_finite() && min_section > 0.0) {
+        return Err(Error::Banded(format!(
+            "min_section = {}: must be finite and > 0 (m)",
+            hop_scenario::sig(min_section)
+        )));
+    }
+    // Also false for a NaN section length: `clamp` below needs `min_section <= section_length`.
+    if !(min_section <= g.section_length) {
+        return Err(Error::Banded(format!(
+            "min_section = {}: longer than the section length {} m (policies.section_length)",
+            hop_scenario::sig(min_section),
+            hop_scenario::sig(g.section_length)
+        )));
+    }
+    Ok(())
 }
 
 /// One seed of a study.

@@ -45,5 +45,8 @@ pub use deadbeat::{DeadbeatOptions, DeadbeatSolution, from_ball, solve};
 pub use error::{Error, Result};
 pub use map::{Hop, HopFailure, SlipTouchdown, apex_map, hop};
 pub use params::{DEFAULT_STIFFNESS, MAX_STIFFNESS_PER_KG, SlipControl, SlipLimits, SlipParams};
-pub use reach::{DerivedLimits, ReachRow, derived_limits, reach_row, reach_table};
+pub use reach::{
+    DerivedLimits, JOINT_REACH_SCALES, JointReach, ReachRow, StepEnvelope, derived_limits,
+    joint_reach, reach_row, reach_table,
+};
 pub use stance::{MAX_STANCE_STEPS, Polar, Stance, StanceFailure};

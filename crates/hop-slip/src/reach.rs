@@ -17,8 +17,11 @@
 //! `[max_X dy_stiff(X), min_X dy_soft(X)]`, and when that is empty (the SLIP's stance shift grows
 //! with speed, so slow and fast states share no band), to the band between the medians of the
 //! two; the stopping shift to `+-` the softest slow-state shift. See `docs/slip.md`.
+//!
+//! [`joint_reach`] instead checks a whole box of ball controls against the SLIP: every ball step
+//! from a grid of states with a corner of the box must be a goal the SLIP deadbeat reaches.
 
-use hop_dynamics::{Apex, Interval, Params, Real};
+use hop_dynamics::{Apex, Control, ControlBounds, Interval, Params, Real};
 
 use crate::map::apex_map;
 use crate::{SlipControl, SlipParams};
@@ -218,4 +221,213 @@ pub fn derived_limits(
         exit_shift,
         stop_shift,
     }
+}
+
+/// The one-hop steps a box of ball controls is checked on: apex states and goals over flat
+/// ground at 0 (virtual surface at `l0`), by apex height above the virtual surface, energy
+/// `H = (z - l0) + yd^2 / (2 g)` and signed speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepEnvelope {
+    /// Apex height range above the virtual surface, m.
+    pub height: Interval,
+    /// Energy range of the states and of the goals (one energy level), m.
+    pub energy: Interval,
+    /// Speed range of the states, m/s.
+    pub incoming: Interval,
+    /// Speed range of the goals, m/s.
+    pub outgoing: Interval,
+}
+
+impl StepEnvelope {
+    /// The energy `H = (z - l0) + yd^2 / (2 g)` of an apex over ground at 0.
+    fn energy_of(params: &Params, apex: &Apex) -> Real {
+        apex.z - params.leg_length() + apex.yd * apex.yd / (2.0 * params.gravity())
+    }
+
+    /// `goal` lies in the goal envelope (speed, energy and height).
+    pub fn holds_goal(&self, params: &Params, goal: &Apex) -> bool {
+        self.outgoing.contains(goal.yd)
+            && self.energy.contains(Self::energy_of(params, goal))
+            && self.height.contains(goal.z - params.leg_length())
+    }
+
+    /// Apex states at `y = 0` on a grid of `speeds` x `energies` (ends included) whose height is
+    /// in the envelope.
+    pub fn states(&self, params: &Params, speeds: usize, energies: usize) -> Vec<Apex> {
+        let at = |i: usize, n: usize| {
+            if n < 2 {
+                0.5
+            } else {
+                i as Real / (n - 1) as Real
+            }
+        };
+        let mut out = Vec::new();
+        for i in 0..speeds {
+            let v = self.incoming.lerp(at(i, speeds));
+            for j in 0..energies {
+                let h = self.energy.lerp(at(j, energies)) - v * v / (2.0 * params.gravity());
+                if self.height.contains(h) {
+                    out.push(Apex::new(0.0, params.leg_length() + h, v));
+                }
+            }
+        }
+        out
+    }
+}
+
+/// A box of ball controls inside the SLIP's joint reach over a [`StepEnvelope`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointReach {
+    /// The box: every ball step from the checked states with a control at a corner (or the
+    /// centre) whose goal is in the envelope is a goal the SLIP deadbeat reaches.
+    pub bounds: ControlBounds,
+    /// The fraction of the SLIP hops' spread the box kept (1: the 10-90 % quantiles).
+    pub scale: Real,
+    /// Ball steps checked by SLIP deadbeat solves for the box returned.
+    pub checked: usize,
+}
+
+/// The decompression-to-compression stiffness ratios of [`joint_reach`]'s grid of SLIP hops
+/// (near 1: a hop that keeps its energy level).
+pub const STIFFNESS_RATIOS: [Real; 9] = [0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.4, 1.6];
+
+/// The scales [`joint_reach`] tries, largest first.
+pub const JOINT_REACH_SCALES: [Real; 9] = [1.0, 0.7, 0.5, 0.35, 0.25, 0.18, 0.125, 0.09, 0.0625];
+
+fn quantile(sorted: &[Real], q: Real) -> Real {
+    sorted[((sorted.len() - 1) as Real * q).round() as usize]
+}
+
+/// A box of ball controls `U` whose ball steps the SLIP realises, over the states of `envelope`.
+///
+/// 1. The SLIP's own hops: from three states (the slowest, a middle and the fastest of the
+///    envelope's grid of 5 speeds x 3 energies), a grid of 41 touchdown angles over the limits
+///    times 4 compression stiffnesses times the ratios [`STIFFNESS_RATIOS`] (`K_d` in the
+///    limits); each hop whose next apex is in the goal envelope gives its ball equivalent
+///    `u = F_a^{-1}(X, X')` (kept when inside `ball`).
+/// 2. The candidate box at scale `s`: per control, from the median `c` towards the 10 % and
+///    90 % quantiles `q`, `c + s (q - c)`.
+/// 3. The check: from each state of a 3 x 3 grid of the envelope, the ball step with each
+///    corner and the centre of the box; every one whose goal `F_a(X, u)` is in the goal
+///    envelope must be reached by the SLIP deadbeat (from the correspondences) to `tolerance`.
+///
+/// The largest scale of [`JOINT_REACH_SCALES`] that passes; `None` when the SLIP makes no hop
+/// into the envelope or no scale passes. Corners and a grid of states, not every state: the
+/// measurement (`xtask slip-deadbeat`) samples states and goals independently of this check.
+pub fn joint_reach(
+    params: &Params,
+    slip: &SlipParams,
+    envelope: &StepEnvelope,
+    ball: &ControlBounds,
+    tolerance: Real,
+) -> Option<JointReach> {
+    let z_v = params.leg_length();
+    let grid = envelope.states(params, 5, 3);
+    if grid.is_empty() {
+        return None;
+    }
+    let picks = [0, grid.len() / 2, grid.len() - 1];
+    let a = slip.limits.touchdown_angle;
+    let k = slip.limits.stiffness;
+    let stiffness = |i: usize| k.lo * (k.hi / k.lo).powf(i as Real / 3.0);
+    let mut seen: [Vec<Real>; 3] = Default::default();
+    for &p in &picks {
+        let apex = &grid[p];
+        for i in 0..=40 {
+            let phi = a.lerp(i as Real / 40.0);
+            for c in 0..4 {
+                for &ratio in &STIFFNESS_RATIOS {
+                    let compression = stiffness(c);
+                    let decompression = compression * ratio;
+                    if !k.contains(decompression) {
+                        continue;
+                    }
+                    let u = SlipControl::new(phi, compression, decompression);
+                    let Some(next) = apex_map(params, slip, apex, &u, 0.0) else {
+                        continue;
+                    };
+                    if !envelope.holds_goal(params, &next) {
+                        continue;
+                    }
+                    let Some(eq) = hop_dynamics::deadbeat(params, apex, &next, z_v) else {
+                        continue;
+                    };
+                    if ball.contains(&eq) {
+                        seen[0].push(eq.k.ln());
+                        seen[1].push(eq.theta);
+                        seen[2].push(eq.dy);
+                    }
+                }
+            }
+        }
+    }
+    if seen[0].is_empty() {
+        return None;
+    }
+    let spread: Vec<(Real, Real, Real)> = seen
+        .iter_mut()
+        .map(|v| {
+            v.sort_by(Real::total_cmp);
+            (quantile(v, 0.1), quantile(v, 0.5), quantile(v, 0.9))
+        })
+        .collect();
+    let states = envelope.states(params, 3, 3);
+    let options = crate::DeadbeatOptions::default();
+    for &scale in &JOINT_REACH_SCALES {
+        let range = |(lo, c, hi): (Real, Real, Real)| {
+            Interval::new(c + scale * (lo - c), c + scale * (hi - c))
+        };
+        let lnk = range(spread[0]);
+        let bounds = ControlBounds {
+            k: Interval::new(lnk.lo.exp(), lnk.hi.exp()),
+            theta: range(spread[1]),
+            dy: range(spread[2]),
+        };
+        let Some(bounds) = intersect_bounds(&bounds, ball) else {
+            continue;
+        };
+        let mut controls = vec![Control::new(
+            bounds.k.lerp(0.5),
+            bounds.theta.lerp(0.5),
+            bounds.dy.lerp(0.5),
+        )];
+        for corner in 0..8 {
+            let end = |i: Interval, bit: usize| if corner >> bit & 1 == 0 { i.lo } else { i.hi };
+            controls.push(Control::new(
+                end(bounds.k, 0),
+                end(bounds.theta, 1),
+                end(bounds.dy, 2),
+            ));
+        }
+        let mut checked = 0;
+        let passes = states.iter().all(|x| {
+            controls.iter().all(|u| {
+                let Some(goal) = hop_dynamics::return_map(params, x, u, z_v) else {
+                    return true;
+                };
+                if !envelope.holds_goal(params, &goal) {
+                    return true;
+                }
+                checked += 1;
+                let start = crate::from_ball(params, slip, x, u);
+                crate::solve(params, slip, x, &goal, 0.0, &start, &options).residual <= tolerance
+            })
+        });
+        if passes && checked > 0 {
+            return Some(JointReach {
+                bounds,
+                scale,
+                checked,
+            });
+        }
+    }
+    None
+}
+
+fn intersect_bounds(a: &ControlBounds, b: &ControlBounds) -> Option<ControlBounds> {
+    Some(ControlBounds {
+        k: a.k.intersect(&b.k)?,
+        theta: a.theta.intersect(&b.theta)?,
+        dy: a.dy.intersect(&b.dy)?,
+    })
 }

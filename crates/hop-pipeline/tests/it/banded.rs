@@ -97,3 +97,56 @@ fn banded_limits_make_the_ball_goals_of_a_fast_band_slip_goals() {
     let with_ball = solved_fraction(&ball_fast, 24);
     assert!(with_ball <= 0.5, "ball limits: {with_ball}");
 }
+
+/// `slip_reach_generations`: one generation per kind, `U` the checked box (mirrored for the
+/// backward kinds), the kind's stance shift the box's, never widened, sections half the box's
+/// shift; a bad tolerance named.
+#[test]
+fn reach_generations_take_the_checked_box_as_u() {
+    let params = Params::default();
+    let slip = SlipParams::default();
+    let ball = low_and_slow();
+    let reach =
+        hop_pipeline::slip_reach_generations(&params, &slip, &ball, 3, 0.002, 1e-8).unwrap();
+    // Per band ff, bb, fb, bf; then fs, bs.
+    assert_eq!(reach.len(), 3 * 4 + 2);
+    let boxes = reach.iter().filter(|r| r.reach.is_some()).count();
+    assert!(boxes >= 2, "{boxes} boxes");
+    let close =
+        |a: Interval, b: Interval| (a.lo - b.lo).abs() < 1e-15 && (a.hi - b.hi).abs() < 1e-15;
+    for pair in reach.chunks(2) {
+        let (f, b) = (&pair[0], &pair[1]);
+        assert_eq!(f.kind.is_stop(), b.kind.is_stop());
+        for r in pair {
+            let g = &r.generation;
+            assert_eq!(g.shift_sign, hop_regions::ShiftSign::Travel);
+            assert_eq!(g.energy_levels, ball.energy_levels);
+            let Some(j) = &r.reach else { continue };
+            let (_, _, shift) = g.ranges(r.kind);
+            assert!(
+                close(shift, j.bounds.dy),
+                "{:?}: {shift:?} {:?}",
+                r.kind,
+                j.bounds.dy
+            );
+            assert!(close(g.k, j.bounds.k) && close(g.theta, j.bounds.theta));
+            let half = 0.5 * (j.bounds.dy.hi - j.bounds.dy.lo);
+            assert!((g.section_length - half.clamp(0.002, ball.section_length)).abs() < 1e-15);
+        }
+        if let (Some(a), Some(m)) = (&f.reach, &b.reach) {
+            assert!(close(
+                m.bounds.theta,
+                Interval::new(-a.bounds.theta.hi, -a.bounds.theta.lo)
+            ));
+            assert!(close(
+                m.bounds.dy,
+                Interval::new(-a.bounds.dy.hi, -a.bounds.dy.lo)
+            ));
+        }
+    }
+    for t in [f64::NAN, 0.0, -1.0] {
+        let e =
+            hop_pipeline::slip_reach_generations(&params, &slip, &ball, 3, 0.002, t).unwrap_err();
+        assert!(e.to_string().contains("tolerance = "), "{e}");
+    }
+}

@@ -38,7 +38,7 @@ pub fn residual_figure(title: &str, series: &[(&str, &[Real])], tolerance: Real)
             .label_style((FONT, 14))
             .draw()
             .map_err(Error::draw)?;
-        let colours = [BLUE, RED, RGBColor(30, 150, 30)];
+        let colours = [BLUE, RED, RGBColor(30, 150, 30), RGBColor(200, 120, 0)];
         for (i, (label, values)) in series.iter().enumerate() {
             let mut v: Vec<Real> = values.iter().copied().filter(|r| r.is_finite()).collect();
             if v.is_empty() {

@@ -6,4 +6,5 @@ mod common;
 mod deadbeat;
 mod map;
 mod params;
+mod reach;
 mod stance;
