@@ -196,12 +196,12 @@ impl PolicySource for OnDemand<'_> {
 
 fn measure(
     scenario: &hop_scenario::Scenario,
+    model: &Model,
     slip: &hop_slip::SlipParams,
     generations: usize,
     source: &mut dyn PolicySource,
     args: &Args,
 ) -> anyhow::Result<Measured> {
-    let model = Model::new(scenario.params, &scenario.sensed);
     let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
     let params = scenario.params;
     let options = hop_slip::DeadbeatOptions::default();
@@ -218,19 +218,19 @@ fn measure(
     };
     let k = slip.limits.stiffness;
     for _ in 0..args.samples {
-        let Some((from, p)) = source.draw(&model, &mut rng) else {
+        let Some((from, p)) = source.draw(model, &mut rng) else {
             m.skipped += 1;
             continue;
         };
         let (Some(x), Some(goal)) = (
-            p.sample_domain(&model, &mut rng, 500),
-            p.sample_goal(&model, &mut rng, 500),
+            p.sample_domain(model, &mut rng, 500),
+            p.sample_goal(model, &mut rng, 500),
         ) else {
             tracing::debug!(policy = p.name(), "no sample in D or G_f after 500 tries");
             m.skipped += 1;
             continue;
         };
-        let Some(ball) = p.control(&model, &x, &goal) else {
+        let Some(ball) = p.control(model, &x, &goal) else {
             m.skipped += 1;
             continue;
         };
@@ -463,7 +463,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     ];
     for (label, names, source) in &mut settings {
         let label = *label;
-        let m = measure(&scenario, &slip, names.len().max(1), source.as_mut(), args)?;
+        let m = measure(
+            &scenario,
+            &model,
+            &slip,
+            names.len().max(1),
+            source.as_mut(),
+            args,
+        )?;
         crate::say!(
             "{label}: {} policies generated, {} with non-empty D and G_f",
             m.generated,

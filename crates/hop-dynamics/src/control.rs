@@ -71,6 +71,15 @@ impl Interval {
         self.lo + t * (self.hi - self.lo)
     }
 
+    /// The mirror image `[-hi, -lo]`.
+    #[inline]
+    pub fn mirrored(&self) -> Interval {
+        Interval {
+            lo: -self.hi,
+            hi: -self.lo,
+        }
+    }
+
     /// Smallest interval holding both.
     #[inline]
     pub fn hull(&self, other: &Interval) -> Interval {

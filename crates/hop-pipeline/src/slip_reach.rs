@@ -24,10 +24,6 @@ pub struct ReachGeneration {
     pub reach: Option<JointReach>,
 }
 
-fn mirror(i: Interval) -> Interval {
-    Interval::new(-i.hi, -i.lo)
-}
-
 /// Per energy level of `g` and per band of `bands` equal forward-speed bands over
 /// `[0, forward_speed.hi]`, the kinds `ff`, `fb` (and their mirrors `bb`, `bf`), and per
 /// energy level the stopping kinds `fs`, `bs` (speeds up to `stop_speed`): a box of ball
@@ -82,7 +78,7 @@ pub fn slip_reach_generations(
             let ball_dy = if kind.is_stop() {
                 g.stop_shift
             } else {
-                g.exit_shift.hull(&mirror(g.exit_shift))
+                g.exit_shift.hull(&g.exit_shift.mirrored())
             };
             let envelope = StepEnvelope {
                 height: g.apex_height,
@@ -118,8 +114,8 @@ pub fn slip_reach_generations(
                 let bounds = if flip {
                     ControlBounds {
                         k: b.k,
-                        theta: mirror(b.theta),
-                        dy: mirror(b.dy),
+                        theta: b.theta.mirrored(),
+                        dy: b.dy.mirrored(),
                     }
                 } else {
                     b
@@ -133,11 +129,11 @@ pub fn slip_reach_generations(
                 // `ranges`: ff and bf take `exit_shift`, bb and fb its mirror, stops `stop_shift`.
                 match k {
                     Kind::Ff | Kind::Bf => generation.exit_shift = b.dy,
-                    Kind::Bb | Kind::Fb => generation.exit_shift = mirror(b.dy),
+                    Kind::Bb | Kind::Fb => generation.exit_shift = b.dy.mirrored(),
                     Kind::Fs | Kind::Bs => generation.stop_shift = b.dy,
                 }
                 generation.section_length =
-                    (0.5 * (b.dy.hi - b.dy.lo)).clamp(min_section, g.section_length);
+                    (0.5 * b.dy.width()).clamp(min_section, g.section_length);
             }
             out.push(ReachGeneration {
                 kind: k,

@@ -105,8 +105,8 @@ impl GenerationParams {
     /// hull of `exit_shift` and its mirror.
     pub fn ranges_with(&self, kind: Kind, either_sign: bool) -> (Interval, Interval, Interval) {
         let fwd = self.forward_speed;
-        let back = Interval::new(-fwd.hi, -fwd.lo);
-        let mirror = Interval::new(-self.exit_shift.hi, -self.exit_shift.lo);
+        let back = fwd.mirrored();
+        let mirror = self.exit_shift.mirrored();
         let both = self.exit_shift.hull(&mirror);
         let (exit_fwd, exit_back) = if either_sign {
             (both, both)

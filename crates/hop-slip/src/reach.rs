@@ -387,9 +387,9 @@ pub fn joint_reach(
             continue;
         };
         let mut controls = vec![Control::new(
-            bounds.k.lerp(0.5),
-            bounds.theta.lerp(0.5),
-            bounds.dy.lerp(0.5),
+            bounds.k.mid(),
+            bounds.theta.mid(),
+            bounds.dy.mid(),
         )];
         for corner in 0..8 {
             let end = |i: Interval, bit: usize| if corner >> bit & 1 == 0 { i.lo } else { i.hi };

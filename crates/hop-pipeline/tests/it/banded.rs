@@ -130,18 +130,12 @@ fn reach_generations_take_the_checked_box_as_u() {
                 j.bounds.dy
             );
             assert!(close(g.k, j.bounds.k) && close(g.theta, j.bounds.theta));
-            let half = 0.5 * (j.bounds.dy.hi - j.bounds.dy.lo);
+            let half = 0.5 * j.bounds.dy.width();
             assert!((g.section_length - half.clamp(0.002, ball.section_length)).abs() < 1e-15);
         }
         if let (Some(a), Some(m)) = (&f.reach, &b.reach) {
-            assert!(close(
-                m.bounds.theta,
-                Interval::new(-a.bounds.theta.hi, -a.bounds.theta.lo)
-            ));
-            assert!(close(
-                m.bounds.dy,
-                Interval::new(-a.bounds.dy.hi, -a.bounds.dy.lo)
-            ));
+            assert!(close(m.bounds.theta, a.bounds.theta.mirrored()));
+            assert!(close(m.bounds.dy, a.bounds.dy.mirrored()));
         }
     }
     for t in [f64::NAN, 0.0, -1.0] {
