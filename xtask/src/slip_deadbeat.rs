@@ -51,6 +51,15 @@ pub struct Args {
     /// section length).
     #[arg(long, default_value_t = 0.01)]
     min_section: f64,
+    /// When the solve from the correspondences misses the tolerance, restart it from a grid of
+    /// 13 touchdown angles x 5 x 5 stiffness pairs over the SLIP limits and keep the best
+    /// (`hop_slip::solve_restarted`): whether a miss is the local solver's or the plant's.
+    #[arg(long)]
+    restarts: bool,
+    /// Print the limits and the solved fraction of every banded and joint-reach generation
+    /// (over a hundred lines each on the defaults), not only per kind.
+    #[arg(long)]
+    per_generation: bool,
     /// Write the residual distributions (SVG) here; default `out/<stem>-deadbeat.svg` (the FILE's
     /// stem, as `run` names its figure).
     #[arg(long, value_name = "OUT.svg")]
@@ -74,7 +83,12 @@ struct Measured {
     by_generation: Vec<(usize, usize)>,
     /// Per kind, in `Kind::ALL` order: solves, solved.
     by_kind: [(usize, usize); 6],
+    /// Solves that missed from the correspondences and were solved after restarts.
+    rescued: usize,
 }
+
+/// The restart grid of `--restarts`: touchdown angles, stiffnesses per spring.
+const RESTART_GRID: (usize, usize) = (13, 5);
 
 /// Where a setting's samples come from: a policy drawn uniformly among those with non-empty
 /// `D` and `G_f`, with the index of its generation.
@@ -215,8 +229,14 @@ fn measure(
         pinned: 0,
         by_generation: vec![(0, 0); generations],
         by_kind: [(0, 0); 6],
+        rescued: 0,
     };
     let k = slip.limits.stiffness;
+    let restarts = if args.restarts {
+        hop_slip::start_grid(slip, RESTART_GRID.0, RESTART_GRID.1)
+    } else {
+        Vec::new()
+    };
     for _ in 0..args.samples {
         let Some((from, p)) = source.draw(model, &mut rng) else {
             m.skipped += 1;
@@ -237,7 +257,28 @@ fn measure(
         let ground = p.section().height;
         let t = Instant::now();
         let start = hop_slip::from_ball(&params, slip, &x, &ball);
-        let sol = hop_slip::solve(&params, slip, &x, &goal, ground, &start, &options);
+        let first = hop_slip::solve(&params, slip, &x, &goal, ground, &start, &options);
+        let sol = if !restarts.is_empty() && first.residual > args.tolerance {
+            let again =
+                hop_slip::solve_restarted(&params, slip, &x, &goal, ground, &restarts, &options);
+            m.rescued += usize::from(again.residual <= args.tolerance);
+            let (iterations, evaluations) = (
+                first.iterations + again.iterations,
+                first.evaluations + again.evaluations,
+            );
+            let best = if again.residual < first.residual {
+                again
+            } else {
+                first
+            };
+            hop_slip::DeadbeatSolution {
+                iterations,
+                evaluations,
+                ..best
+            }
+        } else {
+            first
+        };
         m.seconds += t.elapsed().as_secs_f64();
         let u = sol.control;
         if [u.compression, u.decompression]
@@ -352,22 +393,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         derived.stop_shift.lo,
         derived.stop_shift.hi,
     );
-    crate::say!(
-        "{:<13} {:>8} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6} {:>6} {:>7} {:>9}",
-        "limits U",
-        "policies",
-        "solves",
-        "solved",
-        "res p50",
-        "res p90",
-        "res p99",
-        "res max",
-        "pinned K",
-        "it avg",
-        "it max",
-        "skipped",
-        "us/solve"
-    );
     let mut all = Vec::new();
     let banded = hop_pipeline::slip_banded_generations(
         &scenario.params,
@@ -376,7 +401,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         args.bands,
         args.min_section,
     )?;
-    for b in &banded {
+    for b in banded.iter().filter(|_| args.per_generation) {
         let g = &b.generation;
         crate::say!(
             "banded: {}: k [{:.3}, {:.3}], theta [{:.3}, {:.3}], exit shift [{:.4}, {:.4}], stop shift [{:.4}, {:.4}], sections {:.4} m",
@@ -411,7 +436,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         args.min_section,
         REACH_TOLERANCE,
     )?;
-    for r in &reach {
+    for r in reach.iter().filter(|_| args.per_generation) {
         let g = &r.generation;
         match &r.reach {
             Some(j) => crate::say!(
@@ -431,6 +456,26 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             None => crate::say!("reach: {} {}: no box passed", band(g), r.kind.name()),
         }
     }
+    let boxes: Vec<String> = Kind::ALL
+        .iter()
+        .map(|&k| {
+            let of_kind = reach.iter().filter(|r| r.kind == k);
+            let with_box = of_kind.clone().filter(|r| r.reach.is_some()).count();
+            format!("{} {with_box} of {}", k.name(), of_kind.count())
+        })
+        .collect();
+    crate::say!(
+        "banded: {} generations; reach: a box passed for {} of {} generations ({}){}",
+        banded.len(),
+        reach.iter().filter(|r| r.reach.is_some()).count(),
+        reach.len(),
+        boxes.join(", "),
+        if args.per_generation {
+            ""
+        } else {
+            "; --per-generation prints each"
+        }
+    );
     let names = |generations: &[(GenerationParams, bool)]| -> Vec<String> {
         generations.iter().map(|(g, _)| band(g)).collect()
     };
@@ -461,6 +506,22 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             Box::new(OnDemand::new(&model, &reach)),
         ),
     ];
+    crate::say!(
+        "{:<13} {:>8} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6} {:>6} {:>7} {:>9}",
+        "limits U",
+        "policies",
+        "solves",
+        "solved",
+        "res p50",
+        "res p90",
+        "res p99",
+        "res max",
+        "pinned K",
+        "it avg",
+        "it max",
+        "skipped",
+        "us/solve"
+    );
     for (label, names, source) in &mut settings {
         let label = *label;
         let m = measure(
@@ -476,7 +537,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             m.generated,
             m.policies
         );
-        if names.len() > 1 {
+        if args.per_generation && names.len() > 1 {
             for (name, (n, ok)) in names.iter().zip(&m.by_generation) {
                 if *n == 0 {
                     crate::say!("  {name}: no solves");
@@ -494,6 +555,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .map(|(k, (n, ok))| format!("{} {ok} of {n}", k.name()))
             .collect();
         crate::say!("{label}: solved per kind: {}", per_kind.join(", "));
+        if args.restarts {
+            crate::say!(
+                "{label}: {} solves missed from the correspondences and solved after restarts",
+                m.rescued
+            );
+        }
         all.push((label, m.residuals.clone()));
         let mut sorted = m.residuals.clone();
         sorted.sort_by(f64::total_cmp);
@@ -604,6 +671,8 @@ mod tests {
                 "1e-300",
                 "--min-section",
                 "1e-9",
+                "--restarts",
+                "--per-generation",
             ])
             .is_ok()
         );

@@ -275,3 +275,71 @@ pub fn solve(
         evaluations: p.evaluations,
     }
 }
+
+/// Starts spread over the limits for [`solve_restarted`]: `angles` touchdown angles times
+/// `stiffnesses`^2 pairs `(K_c, K_d)`, evenly spaced in `phi` and in `ln K`, bounds included
+/// (one count below 2 gives the midpoint).
+pub fn start_grid(slip: &SlipParams, angles: usize, stiffnesses: usize) -> Vec<SlipControl> {
+    let a = slip.limits.touchdown_angle;
+    let (lo, hi) = (slip.limits.stiffness.lo.ln(), slip.limits.stiffness.hi.ln());
+    let at = |lo: Real, hi: Real, i: usize, n: usize| {
+        if n < 2 {
+            0.5 * (lo + hi)
+        } else {
+            lo + (hi - lo) * i as Real / (n - 1) as Real
+        }
+    };
+    let mut starts = Vec::with_capacity(angles * stiffnesses * stiffnesses);
+    for i in 0..angles.max(1) {
+        for c in 0..stiffnesses.max(1) {
+            for d in 0..stiffnesses.max(1) {
+                // Clamped: `exp(ln K)` may round past a bound.
+                starts.push(slip.clamp(&SlipControl::new(
+                    at(a.lo, a.hi, i, angles),
+                    at(lo, hi, c, stiffnesses).exp(),
+                    at(lo, hi, d, stiffnesses).exp(),
+                )));
+            }
+        }
+    }
+    starts
+}
+
+/// [`solve`] from each of `starts` in turn until one is within the tolerance: that solution, or
+/// else the one with the smallest residual (iterations and evaluations summed over every solve
+/// made; no start gives no hop, an infinite residual).
+pub fn solve_restarted(
+    params: &Params,
+    slip: &SlipParams,
+    apex: &Apex,
+    goal: &Apex,
+    ground: Real,
+    starts: &[SlipControl],
+    options: &DeadbeatOptions,
+) -> DeadbeatSolution {
+    let mut best: Option<DeadbeatSolution> = None;
+    let (mut iterations, mut evaluations) = (0, 0);
+    for start in starts {
+        let sol = solve(params, slip, apex, goal, ground, start, options);
+        iterations += sol.iterations;
+        evaluations += sol.evaluations;
+        if best.is_none_or(|b| sol.residual < b.residual) {
+            best = Some(sol);
+        }
+        if sol.residual <= options.tolerance {
+            break;
+        }
+    }
+    let best = best.unwrap_or(DeadbeatSolution {
+        control: slip.neutral(),
+        apex: None,
+        residual: Real::INFINITY,
+        iterations: 0,
+        evaluations: 0,
+    });
+    DeadbeatSolution {
+        iterations,
+        evaluations,
+        ..best
+    }
+}

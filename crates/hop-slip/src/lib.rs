@@ -6,8 +6,8 @@
 //! - [`stance`]: the stance in polar coordinates around the fixed foot, an explicit mode machine
 //!   (compression, decompression) with located events and named failures;
 //! - [`map`]: the apex map over flat ground at a foothold height (closed-form flights);
-//! - [`deadbeat`]: the SLIP deadbeat (Gauss-Newton on the integrated apex map, within the limits)
-//!   and the ball-to-SLIP correspondences it starts from;
+//! - [`deadbeat`]: the SLIP deadbeat (Gauss-Newton on the integrated apex map, within the limits),
+//!   the ball-to-SLIP correspondences it starts from and restarts over the limits;
 //! - [`reach`]: the ball's equivalent of a SLIP hop and the policy limits derived from it.
 
 //!
@@ -41,7 +41,9 @@ pub mod params;
 pub mod reach;
 pub mod stance;
 
-pub use deadbeat::{DeadbeatOptions, DeadbeatSolution, from_ball, solve};
+pub use deadbeat::{
+    DeadbeatOptions, DeadbeatSolution, from_ball, solve, solve_restarted, start_grid,
+};
 pub use error::{Error, Result};
 pub use map::{Hop, HopFailure, SlipTouchdown, apex_map, hop};
 pub use params::{DEFAULT_STIFFNESS, MAX_STIFFNESS_PER_KG, SlipControl, SlipLimits, SlipParams};
