@@ -12,6 +12,9 @@
 //! printed per band; last with one generation per kind, energy level and band whose `U` is a
 //! box of ball controls checked inside the SLIP's joint reach
 //! (`hop_pipeline::slip_reach_generations`, its policies built as they are drawn).
+//! `--restarts` solves every miss again from a grid of starts over the SLIP limits;
+//! `--scan N` measures, for N pairs, the length of the domain's slice (at the state's height
+//! and speed) from which the SLIP reaches the goal.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -60,6 +63,12 @@ pub struct Args {
     /// (over a hundred lines each on the defaults), not only per kind.
     #[arg(long)]
     per_generation: bool,
+    /// Also, for this many (state, goal) pairs of the ball's and the banded limits, scan the
+    /// state's `y` across the domain's slice at its height and speed and solve the SLIP
+    /// deadbeat from every point: the length of `y` from which the SLIP reaches the goal,
+    /// against the slice's (0: no scan; at most 10,000).
+    #[arg(long, default_value_t = 0)]
+    scan: usize,
     /// Write the residual distributions (SVG) here; default `out/<stem>-deadbeat.svg` (the FILE's
     /// stem, as `run` names its figure).
     #[arg(long, value_name = "OUT.svg")]
@@ -302,6 +311,112 @@ fn measure(
     Ok(m)
 }
 
+/// Points of `--scan`'s `y` scan across a domain box.
+const SCAN_POINTS: usize = 401;
+
+/// The most `--scan` pairs.
+pub const MAX_SCAN: usize = 10_000;
+
+/// One `--scan` pair: the state's forward speed, the domain slice's length in `y` and the
+/// length of the part from which the SLIP deadbeat reaches the goal (m).
+struct Scanned {
+    speed: f64,
+    slice: f64,
+    reached: f64,
+}
+
+/// `--scan`: for `pairs` (state, goal) pairs drawn as [`measure`] draws them, the domain's
+/// slice `{y : (y, z, yd) in D}` at the state's height and speed, scanned at [`SCAN_POINTS`]
+/// over the domain box, and the SLIP deadbeat to the goal from every point of it. By the
+/// translation bound (`docs/slip.md`) the reached length is at most the stance-travel width
+/// `W`, however long the slice.
+fn scan(
+    scenario: &hop_scenario::Scenario,
+    model: &Model,
+    slip: &hop_slip::SlipParams,
+    source: &mut dyn PolicySource,
+    pairs: usize,
+    args: &Args,
+) -> Vec<Scanned> {
+    let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
+    let params = scenario.params;
+    let options = hop_slip::DeadbeatOptions::default();
+    let mut out = Vec::with_capacity(pairs);
+    for _ in 0..pairs {
+        let Some((_, p)) = source.draw(model, &mut rng) else {
+            continue;
+        };
+        let (Some(x), Some(goal), Some(b)) = (
+            p.sample_domain(model, &mut rng, 500),
+            p.sample_goal(model, &mut rng, 500),
+            p.domain_box(),
+        ) else {
+            continue;
+        };
+        let step = b.y.width() / (SCAN_POINTS - 1) as f64;
+        let (mut inside, mut reached) = (0, 0);
+        for i in 0..SCAN_POINTS {
+            let from = hop_dynamics::Apex::new(b.y.lo + step * i as f64, x.z, x.yd);
+            if !p.domain_contains(model, &from) {
+                continue;
+            }
+            inside += 1;
+            let Some(ball) = p.control(model, &from, &goal) else {
+                continue;
+            };
+            let start = hop_slip::from_ball(&params, slip, &from, &ball);
+            let ground = p.section().height;
+            let sol = hop_slip::solve(&params, slip, &from, &goal, ground, &start, &options);
+            reached += usize::from(sol.residual <= args.tolerance);
+        }
+        out.push(Scanned {
+            speed: x.yd.abs(),
+            slice: inside as f64 * step,
+            reached: reached as f64 * step,
+        });
+    }
+    out
+}
+
+/// Prints `--scan`'s result: per band of the state's speed, the pairs, the median slice and
+/// the median and largest reached length, and the pairs reached from at least 95 % of their
+/// slice.
+fn print_scan(label: &str, scanned: &[Scanned]) {
+    crate::say!(
+        "{label}: scan of {} (state, goal) pairs: y reached by the SLIP against the domain's slice at the state's height and speed",
+        scanned.len()
+    );
+    for lo in [0.0, 0.5, 1.0, 1.5, 2.0] {
+        let hi = lo + 0.5;
+        let band: Vec<&Scanned> = scanned
+            .iter()
+            .filter(|s| s.speed >= lo && (s.speed < hi || (hi >= 2.5 && s.speed <= hi + 1e-9)))
+            .collect();
+        if band.is_empty() {
+            continue;
+        }
+        let sorted = |f: fn(&Scanned) -> f64| {
+            let mut v: Vec<f64> = band.iter().map(|s| f(s)).collect();
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        let slice = sorted(|s| s.slice);
+        let reached = sorted(|s| s.reached);
+        let full = band
+            .iter()
+            .filter(|s| s.slice > 0.0 && s.reached >= 0.95 * s.slice)
+            .count();
+        let some = band.iter().filter(|s| s.reached > 0.0).count();
+        crate::say!(
+            "  speed [{lo:.1}, {hi:.1}] m/s: {} pairs, {some} reached from some y; slice p50 {:.3} m, reached p50 {:.3} m, max {:.3} m; reached from >= 95 % of the slice: {full}",
+            band.len(),
+            quantile(&slice, 0.5),
+            quantile(&reached, 0.5),
+            reached.last().copied().unwrap_or(f64::NAN),
+        );
+    }
+}
+
 fn quantile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
@@ -314,8 +429,8 @@ pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// Every flag in its range, before any work: `--samples` from 1 to [`MAX_SAMPLES`], `--bands`
 /// from 1 to `hop_pipeline::MAX_BANDS`, `--tolerance` finite and > 0, `--shrink` finite in
-/// `(0, 1]`, `--min-section` finite and > 0 (and, once the scenario is read, at most its section
-/// length: [`check_min_section`]).
+/// `(0, 1]`, `--scan` at most [`MAX_SCAN`], `--min-section` finite and > 0 (and, once the
+/// scenario is read, at most its section length: [`check_min_section`]).
 fn check_args(args: &Args) -> anyhow::Result<()> {
     if !(1..=MAX_SAMPLES).contains(&args.samples) {
         bail!(
@@ -338,6 +453,9 @@ fn check_args(args: &Args) -> anyhow::Result<()> {
             "--shrink must be finite, > 0 and <= 1, got {}",
             hop_scenario::sig(args.shrink)
         );
+    }
+    if args.scan > MAX_SCAN {
+        bail!("--scan must be at most {MAX_SCAN}, got {}", args.scan);
     }
     if !(args.min_section.is_finite() && args.min_section > 0.0) {
         bail!(
@@ -561,6 +679,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 m.rescued
             );
         }
+        if args.scan > 0 && matches!(label, "ball" | "slip-banded") {
+            let scanned = scan(&scenario, &model, &slip, source.as_mut(), args.scan, args);
+            print_scan(label, &scanned);
+        }
         all.push((label, m.residuals.clone()));
         let mut sorted = m.residuals.clone();
         sorted.sort_by(f64::total_cmp);
@@ -673,6 +795,8 @@ mod tests {
                 "1e-9",
                 "--restarts",
                 "--per-generation",
+                "--scan",
+                "10000",
             ])
             .is_ok()
         );
@@ -690,6 +814,10 @@ mod tests {
                 "--samples must be from 1 to 1000000, got 18446744073709551615",
             ),
             (&["--bands", "0"], "--bands must be from 1 to 100, got 0"),
+            (
+                &["--scan", "10001"],
+                "--scan must be at most 10000, got 10001",
+            ),
             (
                 &["--bands", "100000000"],
                 "--bands must be from 1 to 100, got 100000000",
