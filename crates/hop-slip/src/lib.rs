@@ -48,7 +48,7 @@ pub use error::{Error, Result};
 pub use map::{Hop, HopFailure, SlipTouchdown, apex_map, hop};
 pub use params::{DEFAULT_STIFFNESS, MAX_STIFFNESS_PER_KG, SlipControl, SlipLimits, SlipParams};
 pub use reach::{
-    DerivedLimits, JOINT_REACH_SCALES, JointReach, ReachRow, StepEnvelope, derived_limits,
-    joint_reach, reach_row, reach_table,
+    DerivedLimits, JOINT_REACH_SCALES, JointReach, MIN_CHECKED_STEPS, ReachRow, StepEnvelope,
+    derived_limits, joint_reach, reach_row, reach_table,
 };
 pub use stance::{MAX_STANCE_STEPS, Polar, Stance, StanceFailure};

@@ -291,6 +291,11 @@ pub struct JointReach {
 /// (near 1: a hop that keeps its energy level).
 pub const STIFFNESS_RATIOS: [Real; 9] = [0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.4, 1.6];
 
+/// The fewest ball steps whose goals lie in the envelope for a box of [`joint_reach`] to pass:
+/// as many as the states it checks from (a box whose corners mostly leave the envelope says
+/// too little about the SLIP, and is shrunk instead).
+pub const MIN_CHECKED_STEPS: usize = 9;
+
 /// The scales [`joint_reach`] tries, largest first.
 pub const JOINT_REACH_SCALES: [Real; 9] = [1.0, 0.7, 0.5, 0.35, 0.25, 0.18, 0.125, 0.09, 0.0625];
 
@@ -309,7 +314,8 @@ fn quantile(sorted: &[Real], q: Real) -> Real {
 ///    90 % quantiles `q`, `c + s (q - c)`.
 /// 3. The check: from each state of a 3 x 3 grid of the envelope, the ball step with each
 ///    corner and the centre of the box; every one whose goal `F_a(X, u)` is in the goal
-///    envelope must be reached by the SLIP deadbeat (from the correspondences) to `tolerance`.
+///    envelope must be reached by the SLIP deadbeat (from the correspondences) to `tolerance`,
+///    and at least [`MIN_CHECKED_STEPS`] of them must be in it.
 ///
 /// The largest scale of [`JOINT_REACH_SCALES`] that passes; `None` when the SLIP makes no hop
 /// into the envelope or no scale passes. Corners and a grid of states, not every state: the
@@ -413,7 +419,7 @@ pub fn joint_reach(
                 crate::solve(params, slip, x, &goal, 0.0, &start, &options).residual <= tolerance
             })
         });
-        if passes && checked > 0 {
+        if passes && checked >= MIN_CHECKED_STEPS {
             return Some(JointReach {
                 bounds,
                 scale,

@@ -122,6 +122,11 @@ fn reach_generations_take_the_checked_box_as_u() {
             assert_eq!(g.shift_sign, hop_regions::ShiftSign::Travel);
             assert_eq!(g.energy_levels, ball.energy_levels);
             let Some(j) = &r.reach else { continue };
+            assert!(
+                j.checked >= hop_slip::MIN_CHECKED_STEPS,
+                "{:?}: {j:?}",
+                r.kind
+            );
             let (_, _, shift) = g.ranges(r.kind);
             assert!(
                 close(shift, j.bounds.dy),
