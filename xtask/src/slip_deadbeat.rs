@@ -21,6 +21,7 @@ use std::time::Instant;
 
 use anyhow::bail;
 use hop_regions::{GenerationParams, Kind, Model, Policy};
+use hop_report::SliceReach;
 use hop_sim::Plant;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -69,6 +70,9 @@ pub struct Args {
     /// against the slice's (0: no scan; at most 10,000).
     #[arg(long, default_value_t = 0)]
     scan: usize,
+    /// Write `--scan`'s figure (SVG) here; default `out/<stem>-scan.svg`.
+    #[arg(long, value_name = "OUT.svg")]
+    scan_figure: Option<PathBuf>,
     /// Write the residual distributions (SVG) here; default `out/<stem>-deadbeat.svg` (the FILE's
     /// stem, as `run` names its figure).
     #[arg(long, value_name = "OUT.svg")]
@@ -317,14 +321,6 @@ const SCAN_POINTS: usize = 401;
 /// The most `--scan` pairs.
 pub const MAX_SCAN: usize = 10_000;
 
-/// One `--scan` pair: the state's forward speed, the domain slice's length in `y` and the
-/// length of the part from which the SLIP deadbeat reaches the goal (m).
-struct Scanned {
-    speed: f64,
-    slice: f64,
-    reached: f64,
-}
-
 /// `--scan`: for `pairs` (state, goal) pairs drawn as [`measure`] draws them, the domain's
 /// slice `{y : (y, z, yd) in D}` at the state's height and speed, scanned at [`SCAN_POINTS`]
 /// over the domain box, and the SLIP deadbeat to the goal from every point of it. By the
@@ -337,7 +333,7 @@ fn scan(
     source: &mut dyn PolicySource,
     pairs: usize,
     args: &Args,
-) -> Vec<Scanned> {
+) -> Vec<SliceReach> {
     let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
     let params = scenario.params;
     let options = hop_slip::DeadbeatOptions::default();
@@ -369,7 +365,7 @@ fn scan(
             let sol = hop_slip::solve(&params, slip, &from, &goal, ground, &start, &options);
             reached += usize::from(sol.residual <= args.tolerance);
         }
-        out.push(Scanned {
+        out.push(SliceReach {
             speed: x.yd.abs(),
             slice: inside as f64 * step,
             reached: reached as f64 * step,
@@ -381,21 +377,21 @@ fn scan(
 /// Prints `--scan`'s result: per band of the state's speed, the pairs, the median slice and
 /// the median and largest reached length, and the pairs reached from at least 95 % of their
 /// slice.
-fn print_scan(label: &str, scanned: &[Scanned]) {
+fn print_scan(label: &str, scanned: &[SliceReach]) {
     crate::say!(
         "{label}: scan of {} (state, goal) pairs: y reached by the SLIP against the domain's slice at the state's height and speed",
         scanned.len()
     );
     for lo in [0.0, 0.5, 1.0, 1.5, 2.0] {
         let hi = lo + 0.5;
-        let band: Vec<&Scanned> = scanned
+        let band: Vec<&SliceReach> = scanned
             .iter()
             .filter(|s| s.speed >= lo && (s.speed < hi || (hi >= 2.5 && s.speed <= hi + 1e-9)))
             .collect();
         if band.is_empty() {
             continue;
         }
-        let sorted = |f: fn(&Scanned) -> f64| {
+        let sorted = |f: fn(&SliceReach) -> f64| {
             let mut v: Vec<f64> = band.iter().map(|s| f(s)).collect();
             v.sort_by(f64::total_cmp);
             v
@@ -512,6 +508,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         derived.stop_shift.hi,
     );
     let mut all = Vec::new();
+    let mut scans: Vec<(&str, Vec<SliceReach>)> = Vec::new();
     let banded = hop_pipeline::slip_banded_generations(
         &scenario.params,
         &slip,
@@ -682,6 +679,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if args.scan > 0 && matches!(label, "ball" | "slip-banded") {
             let scanned = scan(&scenario, &model, &slip, source.as_mut(), args.scan, args);
             print_scan(label, &scanned);
+            scans.push((label, scanned));
         }
         all.push((label, m.residuals.clone()));
         let mut sorted = m.residuals.clone();
@@ -727,6 +725,23 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             lo = hi;
         }
         crate::say!("{line}");
+    }
+    if !scans.is_empty() {
+        let series: Vec<(&str, &[SliceReach])> =
+            scans.iter().map(|(l, v)| (*l, v.as_slice())).collect();
+        let title = format!(
+            "{}: from how much of the domain's slice (same height and speed) the SLIP reaches a goal",
+            scenario.name
+        );
+        let path = args
+            .scan_figure
+            .clone()
+            .unwrap_or_else(|| crate::common::default_output(&args.file, "-scan.svg"));
+        crate::output::write_file(
+            &path,
+            &hop_report::scan_figure(&title, &series, 95.0)?,
+            "figure",
+        )?;
     }
     let series: Vec<(&str, &[f64])> = all.iter().map(|(l, v)| (*l, v.as_slice())).collect();
     let title = format!(

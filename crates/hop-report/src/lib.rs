@@ -38,9 +38,9 @@ mod trace;
 
 pub use error::{Error, Result};
 pub use figure::{
-    Coverage, CrossSection, RunFigure, SliceCoverage, SweepFigure, SweepSeries, Trajectory,
-    coverage_figures, cross_sections_for_run, recovery_apexes, residual_figure, run_figure,
-    run_figure_with_legs, slip_legs, sweep_figure,
+    Coverage, CrossSection, RunFigure, SliceCoverage, SliceReach, SweepFigure, SweepSeries,
+    Trajectory, coverage_figures, cross_sections_for_run, recovery_apexes, residual_figure,
+    run_figure, run_figure_with_legs, scan_figure, slip_legs, sweep_figure,
 };
 pub use slip::{SlipHopRow, slip_hop_rows, slip_hop_rows_by, slip_hop_table, slip_hop_table_of};
 pub use table::{BoxRow, PolicyRow, SectionRow, policy_rows, policy_summary, policy_table};

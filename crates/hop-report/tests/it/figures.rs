@@ -2,8 +2,8 @@
 
 use hop_dynamics::{Apex, Vector2};
 use hop_report::{
-    CrossSection, Error, RunFigure, Trajectory, coverage_figures, cross_sections_for_run,
-    run_figure,
+    CrossSection, Error, RunFigure, SliceReach, Trajectory, coverage_figures,
+    cross_sections_for_run, residual_figure, run_figure, scan_figure,
 };
 
 use crate::common::{
@@ -345,4 +345,56 @@ fn coverage_rejects_bad_speeds() {
     let c = coverage_figures(&f.model, &[], &f.terrain, &[0.0]).unwrap();
     assert_eq!(c.slices[0].domain_area, 0.0);
     check_svg(&c.goals);
+}
+
+#[test]
+fn scan_figure_counts_the_pairs_reached_from_the_whole_slice() {
+    let pair = |speed, slice, reached| SliceReach {
+        speed,
+        slice,
+        reached,
+    };
+    let ball = [
+        pair(0.2, 0.25, 0.01),
+        pair(1.0, 0.25, 0.25),
+        pair(2.0, 0.25, 0.0),
+    ];
+    // An empty slice, a non-finite speed and a non-finite length are left out, not drawn.
+    let banded = [
+        pair(0.5, 0.01, 0.0096),
+        pair(0.6, 0.0, 0.0),
+        pair(f64::NAN, 0.01, 0.01),
+        pair(0.7, 0.01, f64::INFINITY),
+    ];
+    assert_eq!(ball[0].percent(), Some(4.0));
+    assert_eq!(banded[1].percent(), None);
+    assert_eq!(banded[3].percent(), None);
+    let svg = scan_figure(
+        "scan & <test>",
+        &[("ball", &ball), ("banded", &banded)],
+        95.0,
+    )
+    .unwrap();
+    check_svg(&svg);
+    assert!(svg.contains("scan &amp; &lt;test&gt;"));
+    assert!(
+        svg.contains("ball: 1 of 3 pairs reached from &gt;= 95% of the slice"),
+        "{svg}"
+    );
+    assert!(svg.contains("banded: 1 of 1 pairs reached from &gt;= 95% of the slice"));
+    assert!(svg.contains("target: 95%"));
+    // One filled circle per drawn pair, one per legend entry.
+    assert_eq!(svg.matches("<circle").count(), 4 + 2);
+    // Nothing to draw is still a figure.
+    check_svg(&scan_figure("empty", &[], 95.0).unwrap());
+}
+
+#[test]
+fn residual_figure_draws_one_curve_per_setting() {
+    let one = [1e-12, 1e-8, 0.1, f64::INFINITY];
+    let svg = residual_figure("residuals", &[("ball", &one), ("none", &[])], 1e-6).unwrap();
+    check_svg(&svg);
+    assert!(svg.contains("ball (3 solves)"), "{svg}");
+    assert!(!svg.contains("none ("), "an empty setting has no curve");
+    assert!(svg.contains("solved: residual &lt;= 1e-6"));
 }
