@@ -51,6 +51,43 @@ pub(crate) const GOAL: RGBColor = RGBColor(220, 30, 30);
 pub(crate) const BLUE: RGBColor = RGBColor(31, 100, 200);
 pub(crate) const RED: RGBColor = RGBColor(214, 39, 40);
 pub(crate) const GREEN: RGBColor = RGBColor(30, 150, 30);
+/// The colours of a distribution figure's settings, in order (residuals, slice scans).
+pub(crate) const SETTINGS: [RGBColor; 4] = [BLUE, RED, GREEN, RGBColor(200, 120, 0)];
+
+/// A chart over `f64` axes drawn into an SVG string.
+pub(crate) type SvgChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A thin black reference line through `points` (a tolerance, a target), labelled in the
+/// legend.
+pub(crate) fn reference_line(
+    chart: &mut SvgChart<'_, '_>,
+    points: Vec<(Real, Real)>,
+    label: String,
+) -> Result<()> {
+    chart
+        .draw_series(LineSeries::new(points, BLACK.stroke_width(1)))
+        .map_err(Error::draw)?
+        .label(label)
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
+    Ok(())
+}
+
+/// The framed legend inside the plot of a distribution figure, at `position`.
+pub(crate) fn framed_legend<'a, 'b: 'a>(
+    chart: &mut SvgChart<'a, 'b>,
+    position: SeriesLabelPosition,
+) -> Result<()> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font((FONT, 14))
+        .position(position)
+        .draw()
+        .map_err(Error::draw)
+}
+
 /// Colours of curves that are neither reactive nor open loop.
 pub(crate) const PALETTE_EXTRA: [RGBColor; 5] = PALETTE;
 const PALETTE: [RGBColor; 5] = [

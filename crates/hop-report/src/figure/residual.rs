@@ -3,7 +3,7 @@
 use hop_dynamics::Real;
 use plotters::prelude::*;
 
-use super::common::{BLUE, FONT, RED, caption_size, ensure_fonts};
+use super::common::{FONT, SETTINGS, caption_size, ensure_fonts, framed_legend, reference_line};
 use crate::{Error, Result};
 
 /// Draws the empirical CDFs of `series` (label, residuals) over `log10(residual)`, with the
@@ -38,7 +38,6 @@ pub fn residual_figure(title: &str, series: &[(&str, &[Real])], tolerance: Real)
             .label_style((FONT, 14))
             .draw()
             .map_err(Error::draw)?;
-        let colours = [BLUE, RED, RGBColor(30, 150, 30), RGBColor(200, 120, 0)];
         for (i, (label, values)) in series.iter().enumerate() {
             let mut v: Vec<Real> = values.iter().copied().filter(|r| r.is_finite()).collect();
             if v.is_empty() {
@@ -51,7 +50,7 @@ pub fn residual_figure(title: &str, series: &[(&str, &[Real])], tolerance: Real)
                 .enumerate()
                 .map(|(k, &r)| (log(r), 100.0 * (k + 1) as Real / n))
                 .collect();
-            let colour = colours[i % colours.len()];
+            let colour = SETTINGS[i % SETTINGS.len()];
             chart
                 .draw_series(LineSeries::new(points, colour.stroke_width(2)))
                 .map_err(Error::draw)?
@@ -61,22 +60,12 @@ pub fn residual_figure(title: &str, series: &[(&str, &[Real])], tolerance: Real)
                 });
         }
         let t = log(tolerance);
-        chart
-            .draw_series(LineSeries::new(
-                vec![(t, 0.0), (t, 100.0)],
-                BLACK.stroke_width(1),
-            ))
-            .map_err(Error::draw)?
-            .label(format!("solved: residual <= {tolerance:e}"))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((FONT, 14))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(Error::draw)?;
+        reference_line(
+            &mut chart,
+            vec![(t, 0.0), (t, 100.0)],
+            format!("solved: residual <= {tolerance:e}"),
+        )?;
+        framed_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         root.present().map_err(Error::draw)?;
     }
     Ok(svg)

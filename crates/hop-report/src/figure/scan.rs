@@ -4,7 +4,7 @@
 use hop_dynamics::Real;
 use plotters::prelude::*;
 
-use super::common::{BLUE, FONT, RED, caption_size, ensure_fonts};
+use super::common::{FONT, SETTINGS, caption_size, ensure_fonts, framed_legend, reference_line};
 use crate::{Error, Result};
 
 /// One scanned (state, goal) pair: the state's forward speed `|yd|` (m/s), the length of the
@@ -56,14 +56,13 @@ pub fn scan_figure(title: &str, series: &[(&str, &[SliceReach])], target: Real) 
             .label_style((FONT, 14))
             .draw()
             .map_err(Error::draw)?;
-        let colours = [BLUE, RED, RGBColor(30, 150, 30), RGBColor(200, 120, 0)];
         for (i, (label, pairs)) in series.iter().enumerate() {
             let points: Vec<(Real, Real)> = pairs
                 .iter()
                 .filter(|s| s.speed.is_finite())
                 .filter_map(|s| s.percent().map(|p| (s.speed, p)))
                 .collect();
-            let colour = colours[i % colours.len()];
+            let colour = SETTINGS[i % SETTINGS.len()];
             let full = points.iter().filter(|(_, p)| *p >= target).count();
             chart
                 .draw_series(
@@ -78,23 +77,13 @@ pub fn scan_figure(title: &str, series: &[(&str, &[SliceReach])], target: Real) 
                 ))
                 .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
         }
-        chart
-            .draw_series(LineSeries::new(
-                vec![(0.0, target), (speed_hi * 1.02, target)],
-                BLACK.stroke_width(1),
-            ))
-            .map_err(Error::draw)?
-            .label(format!("target: {target}%"))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((FONT, 14))
-            // Between the target line and the bulk of the points below it, right of centre.
-            .position(SeriesLabelPosition::Coordinate(380, 40))
-            .draw()
-            .map_err(Error::draw)?;
+        reference_line(
+            &mut chart,
+            vec![(0.0, target), (speed_hi * 1.02, target)],
+            format!("target: {target}%"),
+        )?;
+        // Between the target line and the bulk of the points below it, right of centre.
+        framed_legend(&mut chart, SeriesLabelPosition::Coordinate(380, 40))?;
         root.present().map_err(Error::draw)?;
     }
     Ok(svg)
