@@ -58,6 +58,32 @@ pub(crate) const SETTINGS: [RGBColor; 4] = [BLUE, RED, GREEN, RGBColor(200, 120,
 pub(crate) type SvgChart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
+/// The plot of a distribution figure (1000 x 600 px, white): `title` over axes `x` by `y`,
+/// labelled `x_desc` and `y_desc`, with its mesh drawn.
+pub(crate) fn distribution_chart<'a, 'b: 'a>(
+    root: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    title: &str,
+    (x, y): (std::ops::Range<Real>, std::ops::Range<Real>),
+    (x_desc, y_desc): (&str, &str),
+) -> Result<SvgChart<'a, 'b>> {
+    root.fill(&WHITE).map_err(Error::draw)?;
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, (FONT, caption_size(title, 1000, 22)))
+        .margin(16)
+        .x_label_area_size(50)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x, y)
+        .map_err(Error::draw)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style((FONT, 14))
+        .draw()
+        .map_err(Error::draw)?;
+    Ok(chart)
+}
+
 /// A thin black reference line through `points` (a tolerance, a target), labelled in the
 /// legend.
 pub(crate) fn reference_line(

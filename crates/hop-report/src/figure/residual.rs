@@ -3,7 +3,7 @@
 use hop_dynamics::Real;
 use plotters::prelude::*;
 
-use super::common::{FONT, SETTINGS, caption_size, ensure_fonts, framed_legend, reference_line};
+use super::common::{SETTINGS, distribution_chart, ensure_fonts, framed_legend, reference_line};
 use crate::{Error, Result};
 
 /// Draws the empirical CDFs of `series` (label, residuals) over `log10(residual)`, with the
@@ -21,23 +21,15 @@ pub fn residual_figure(title: &str, series: &[(&str, &[Real])], tolerance: Real)
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (1000, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(Error::draw)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, (FONT, caption_size(title, 1000, 22)))
-            .margin(16)
-            .x_label_area_size(50)
-            .y_label_area_size(60)
-            .build_cartesian_2d(x_range, 0.0..100.0)
-            .map_err(Error::draw)?;
-        chart
-            .configure_mesh()
-            .x_desc(
+        let mut chart = distribution_chart(
+            &root,
+            title,
+            (x_range, 0.0..100.0),
+            (
                 "log10 residual max |F_slip(X, u) - G| (m, m/s); 1e-12 and below at the left edge",
-            )
-            .y_desc("solves with at most this residual (%)")
-            .label_style((FONT, 14))
-            .draw()
-            .map_err(Error::draw)?;
+                "solves with at most this residual (%)",
+            ),
+        )?;
         for (i, (label, values)) in series.iter().enumerate() {
             let mut v: Vec<Real> = values.iter().copied().filter(|r| r.is_finite()).collect();
             if v.is_empty() {

@@ -4,7 +4,7 @@
 use hop_dynamics::Real;
 use plotters::prelude::*;
 
-use super::common::{FONT, SETTINGS, caption_size, ensure_fonts, framed_legend, reference_line};
+use super::common::{SETTINGS, distribution_chart, ensure_fonts, framed_legend, reference_line};
 use crate::{Error, Result};
 
 /// One scanned (state, goal) pair: the state's forward speed `|yd|` (m/s), the length of the
@@ -41,21 +41,15 @@ pub fn scan_figure(title: &str, series: &[(&str, &[SliceReach])], target: Real) 
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (1000, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(Error::draw)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, (FONT, caption_size(title, 1000, 22)))
-            .margin(16)
-            .x_label_area_size(50)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..speed_hi * 1.02, -2.0..102.0)
-            .map_err(Error::draw)?;
-        chart
-            .configure_mesh()
-            .x_desc("forward speed |yd| of the state (m/s)")
-            .y_desc("slice of D from which the SLIP reaches the goal (%)")
-            .label_style((FONT, 14))
-            .draw()
-            .map_err(Error::draw)?;
+        let mut chart = distribution_chart(
+            &root,
+            title,
+            (0.0..speed_hi * 1.02, -2.0..102.0),
+            (
+                "forward speed |yd| of the state (m/s)",
+                "slice of D from which the SLIP reaches the goal (%)",
+            ),
+        )?;
         for (i, (label, pairs)) in series.iter().enumerate() {
             let points: Vec<(Real, Real)> = pairs
                 .iter()
