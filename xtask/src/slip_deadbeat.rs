@@ -11,7 +11,8 @@
 //! band's stance-shift range (`hop_pipeline::slip_banded_generations`), the solved fraction
 //! printed per band; last with one generation per kind, energy level and band whose `U` is a
 //! box of ball controls checked inside the SLIP's joint reach
-//! (`hop_pipeline::slip_reach_generations`, its policies built as they are drawn).
+//! (`hop_pipeline::slip_reach_generations`, its policies built as they are drawn; with
+//! `--reach-scale S` the boxes unchecked at a fixed scale).
 //! `--restarts` solves every miss again from a grid of starts over the SLIP limits;
 //! `--scan N` measures, for N pairs, the length of the domain's slice (at the state's height
 //! and speed) from which the SLIP reaches the goal.
@@ -55,6 +56,11 @@ pub struct Args {
     /// section length).
     #[arg(long, default_value_t = 0.01)]
     min_section: f64,
+    /// The joint-reach setting's boxes at this fixed scale of the SLIP hops' 10-90 % spread,
+    /// not checked (`hop_slip::joint_reach_unchecked`): what the check buys (finite, > 0, at
+    /// most 100; above 1 wider, clipped to the ball's limits). Default: checked.
+    #[arg(long, value_name = "SCALE")]
+    reach_scale: Option<f64>,
     /// When the solve from the correspondences misses the tolerance, restart it from a grid of
     /// 13 touchdown angles x 5 x 5 stiffness pairs over the SLIP limits and keep the best
     /// (`hop_slip::solve_restarted`): whether a miss is the local solver's or the plant's.
@@ -450,6 +456,14 @@ fn check_args(args: &Args) -> anyhow::Result<()> {
             hop_scenario::sig(args.shrink)
         );
     }
+    if let Some(scale) = args.reach_scale
+        && !(scale.is_finite() && scale > 0.0 && scale <= 100.0)
+    {
+        bail!(
+            "--reach-scale must be finite, > 0 and <= 100, got {}",
+            hop_scenario::sig(scale)
+        );
+    }
     if args.scan > MAX_SCAN {
         bail!("--scan must be at most {MAX_SCAN}, got {}", args.scan);
     }
@@ -549,7 +563,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         &ball,
         args.bands,
         args.min_section,
-        REACH_TOLERANCE,
+        match args.reach_scale {
+            Some(scale) => hop_pipeline::ReachBox::Unchecked { scale },
+            None => hop_pipeline::ReachBox::Checked {
+                tolerance: REACH_TOLERANCE,
+            },
+        },
     )?;
     for r in reach.iter().filter(|_| args.per_generation) {
         let g = &r.generation;
@@ -579,8 +598,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             format!("{} {with_box} of {}", k.name(), of_kind.count())
         })
         .collect();
+    let how = match args.reach_scale {
+        Some(scale) => format!(
+            "a box (not checked: --reach-scale {})",
+            hop_scenario::sig(scale)
+        ),
+        None => "a box passed".to_string(),
+    };
     crate::say!(
-        "banded: {} generations; reach: a box passed for {} of {} generations ({}){}",
+        "banded: {} generations; reach: {how} for {} of {} generations ({}){}",
         banded.len(),
         reach.iter().filter(|r| r.reach.is_some()).count(),
         reach.len(),
@@ -812,6 +838,8 @@ mod tests {
                 "--per-generation",
                 "--scan",
                 "10000",
+                "--reach-scale",
+                "100",
             ])
             .is_ok()
         );
@@ -832,6 +860,18 @@ mod tests {
             (
                 &["--scan", "10001"],
                 "--scan must be at most 10000, got 10001",
+            ),
+            (
+                &["--reach-scale", "0"],
+                "--reach-scale must be finite, > 0 and <= 100, got 0.0",
+            ),
+            (
+                &["--reach-scale", "NaN"],
+                "--reach-scale must be finite, > 0 and <= 100, got NaN",
+            ),
+            (
+                &["--reach-scale", "101"],
+                "--reach-scale must be finite, > 0 and <= 100",
             ),
             (
                 &["--bands", "100000000"],

@@ -53,7 +53,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 pub use repair_timing::{MapChange, RepairTiming, median, time_repair};
-pub use slip_reach::{ReachGeneration, slip_reach_generations};
+pub use slip_reach::{ReachBox, ReachGeneration, slip_reach_generations};
 pub use sweep::{
     FAILURE_KINDS, Knob, MAX_POINTS, MAX_STEPS, MAX_TRIALS, Sweep, SweepOptions, SweepPoint, Tally,
     Vary, check_sweep, failure_kind, perturbed_sensed, sweep, trial_start, value_text, wilson,

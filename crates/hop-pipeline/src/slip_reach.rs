@@ -24,11 +24,29 @@ pub struct ReachGeneration {
     pub reach: Option<JointReach>,
 }
 
+/// How [`slip_reach_generations`] picks each box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ReachBox {
+    /// The largest scale whose box the SLIP deadbeat is checked to realise to `tolerance`
+    /// ([`hop_slip::joint_reach`]).
+    Checked {
+        /// Residual a checked step must reach, (m, m, m/s).
+        tolerance: Real,
+    },
+    /// The SLIP hops' spread at a fixed `scale`, not checked ([`hop_slip::joint_reach_unchecked`]):
+    /// what the check buys, measured against it.
+    Unchecked {
+        /// The fraction of the 10-90 % spread (above 1: wider, clipped to the ball's limits).
+        scale: Real,
+    },
+}
+
 /// Per energy level of `g` and per band of `bands` equal forward-speed bands over
 /// `[0, forward_speed.hi]`, the kinds `ff`, `fb` (and their mirrors `bb`, `bf`), and per
 /// energy level the stopping kinds `fs`, `bs` (speeds up to `stop_speed`): a box of ball
 /// controls inside the SLIP's joint reach over the kind's states and goals
-/// ([`hop_slip::joint_reach`], to `tolerance`), then a generation with that box as `U` and
+/// ([`hop_slip::joint_reach`], `ReachBox::Checked`; or not checked, `ReachBox::Unchecked`),
+/// then a generation with that box as `U` and
 /// sections half its stance-shift range long (a goal of `G_f` must be reached from every
 /// touchdown of a section), between `min_section` and `g.section_length`. Runs the checks on
 /// rayon's pool; the result does not depend on the thread count. For measuring the deadbeat
@@ -37,21 +55,25 @@ pub struct ReachGeneration {
 /// # Errors
 ///
 /// [`Error::Banded`] naming the argument when `bands` is not in `1..=`[`MAX_BANDS`](crate::MAX_BANDS), or
-/// `min_section` is not finite and positive or longer than `g.section_length`, or `tolerance`
-/// is not finite and positive.
+/// `min_section` is not finite and positive or longer than `g.section_length`, or the box's
+/// `tolerance` or `scale` is not finite and positive.
 pub fn slip_reach_generations(
     params: &Params,
     slip: &SlipParams,
     g: &GenerationParams,
     bands: usize,
     min_section: Real,
-    tolerance: Real,
+    reach_box: ReachBox,
 ) -> Result<Vec<ReachGeneration>> {
     crate::check_bands(g, bands, min_section)?;
-    if !(tolerance.is_finite() && tolerance > 0.0) {
+    let (name, value) = match reach_box {
+        ReachBox::Checked { tolerance } => ("tolerance", tolerance),
+        ReachBox::Unchecked { scale } => ("scale", scale),
+    };
+    if !(value.is_finite() && value > 0.0) {
         return Err(Error::Banded(format!(
-            "tolerance = {}: must be finite and > 0",
-            hop_scenario::sig(tolerance)
+            "{name} = {}: must be finite and > 0",
+            hop_scenario::sig(value)
         )));
     }
     let top = g.forward_speed.hi.max(0.0);
@@ -91,7 +113,14 @@ pub fn slip_reach_generations(
                 theta: g.theta,
                 dy: ball_dy,
             };
-            let reach = hop_slip::joint_reach(params, slip, &envelope, &ball, tolerance);
+            let reach = match reach_box {
+                ReachBox::Checked { tolerance } => {
+                    hop_slip::joint_reach(params, slip, &envelope, &ball, tolerance)
+                }
+                ReachBox::Unchecked { scale } => {
+                    hop_slip::joint_reach_unchecked(params, slip, &envelope, &ball, scale)
+                }
+            };
             (level, band, kind, reach)
         })
         .collect();

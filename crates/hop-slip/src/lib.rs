@@ -49,6 +49,6 @@ pub use map::{Hop, HopFailure, SlipTouchdown, apex_map, hop};
 pub use params::{DEFAULT_STIFFNESS, MAX_STIFFNESS_PER_KG, SlipControl, SlipLimits, SlipParams};
 pub use reach::{
     DerivedLimits, JOINT_REACH_SCALES, JointReach, MIN_CHECKED_STEPS, ReachRow, StepEnvelope,
-    derived_limits, joint_reach, reach_row, reach_table,
+    derived_limits, joint_reach, joint_reach_unchecked, reach_row, reach_table,
 };
 pub use stance::{MAX_STANCE_STEPS, Polar, Stance, StanceFailure};

@@ -327,6 +327,81 @@ pub fn joint_reach(
     ball: &ControlBounds,
     tolerance: Real,
 ) -> Option<JointReach> {
+    let spread = hop_spread(params, slip, envelope, ball)?;
+    let states = envelope.states(params, 3, 3);
+    let options = crate::DeadbeatOptions::default();
+    let z_v = params.leg_length();
+    for &scale in &JOINT_REACH_SCALES {
+        let Some(bounds) = box_at(&spread, scale, ball) else {
+            continue;
+        };
+        let mut controls = vec![Control::new(
+            bounds.k.mid(),
+            bounds.theta.mid(),
+            bounds.dy.mid(),
+        )];
+        for corner in 0..8 {
+            let end = |i: Interval, bit: usize| if corner >> bit & 1 == 0 { i.lo } else { i.hi };
+            controls.push(Control::new(
+                end(bounds.k, 0),
+                end(bounds.theta, 1),
+                end(bounds.dy, 2),
+            ));
+        }
+        let mut checked = 0;
+        let passes = states.iter().all(|x| {
+            controls.iter().all(|u| {
+                let Some(goal) = hop_dynamics::return_map(params, x, u, z_v) else {
+                    return true;
+                };
+                if !envelope.holds_goal(params, &goal) {
+                    return true;
+                }
+                checked += 1;
+                let start = crate::from_ball(params, slip, x, u);
+                crate::solve(params, slip, x, &goal, 0.0, &start, &options).residual <= tolerance
+            })
+        });
+        if passes && checked >= MIN_CHECKED_STEPS {
+            return Some(JointReach {
+                bounds,
+                scale,
+                checked,
+            });
+        }
+    }
+    None
+}
+
+/// [`joint_reach`]'s candidate box at a fixed `scale` of the SLIP hops' spread, not checked
+/// (`checked` is 0): what the check buys, measured against it (`xtask slip-deadbeat
+/// --reach-scale`). `None` when the SLIP makes no hop into the envelope, or the box misses
+/// `ball`; a scale above 1 widens the spread beyond its 10-90 % quantiles, clipped to `ball`.
+pub fn joint_reach_unchecked(
+    params: &Params,
+    slip: &SlipParams,
+    envelope: &StepEnvelope,
+    ball: &ControlBounds,
+    scale: Real,
+) -> Option<JointReach> {
+    let spread = hop_spread(params, slip, envelope, ball)?;
+    let bounds = box_at(&spread, scale, ball)?;
+    Some(JointReach {
+        bounds,
+        scale,
+        checked: 0,
+    })
+}
+
+/// Per control (`ln k`, `theta`, `dy`), the 10 %, 50 % and 90 % quantiles of the ball
+/// equivalents of the SLIP's hops from three states of `envelope` into its goals (step 1 of
+/// [`joint_reach`]); `None` without such a hop.
+fn hop_spread(
+    params: &Params,
+    slip: &SlipParams,
+    envelope: &StepEnvelope,
+    ball: &ControlBounds,
+) -> Option<[(Real, Real, Real); 3]> {
     let z_v = params.leg_length();
     let grid = envelope.states(params, 5, 3);
     if grid.is_empty() {
@@ -370,64 +445,29 @@ pub fn joint_reach(
     if seen[0].is_empty() {
         return None;
     }
-    let spread: Vec<(Real, Real, Real)> = seen
-        .iter_mut()
-        .map(|v| {
-            v.sort_by(Real::total_cmp);
-            (quantile(v, 0.1), quantile(v, 0.5), quantile(v, 0.9))
-        })
-        .collect();
-    let states = envelope.states(params, 3, 3);
-    let options = crate::DeadbeatOptions::default();
-    for &scale in &JOINT_REACH_SCALES {
-        let range = |(lo, c, hi): (Real, Real, Real)| {
-            Interval::new(c + scale * (lo - c), c + scale * (hi - c))
-        };
-        let lnk = range(spread[0]);
-        let bounds = ControlBounds {
-            k: Interval::new(lnk.lo.exp(), lnk.hi.exp()),
-            theta: range(spread[1]),
-            dy: range(spread[2]),
-        };
-        let Some(bounds) = intersect_bounds(&bounds, ball) else {
-            continue;
-        };
-        let mut controls = vec![Control::new(
-            bounds.k.mid(),
-            bounds.theta.mid(),
-            bounds.dy.mid(),
-        )];
-        for corner in 0..8 {
-            let end = |i: Interval, bit: usize| if corner >> bit & 1 == 0 { i.lo } else { i.hi };
-            controls.push(Control::new(
-                end(bounds.k, 0),
-                end(bounds.theta, 1),
-                end(bounds.dy, 2),
-            ));
-        }
-        let mut checked = 0;
-        let passes = states.iter().all(|x| {
-            controls.iter().all(|u| {
-                let Some(goal) = hop_dynamics::return_map(params, x, u, z_v) else {
-                    return true;
-                };
-                if !envelope.holds_goal(params, &goal) {
-                    return true;
-                }
-                checked += 1;
-                let start = crate::from_ball(params, slip, x, u);
-                crate::solve(params, slip, x, &goal, 0.0, &start, &options).residual <= tolerance
-            })
-        });
-        if passes && checked >= MIN_CHECKED_STEPS {
-            return Some(JointReach {
-                bounds,
-                scale,
-                checked,
-            });
-        }
-    }
-    None
+    Some(seen.map(|mut v| {
+        v.sort_by(Real::total_cmp);
+        (quantile(&v, 0.1), quantile(&v, 0.5), quantile(&v, 0.9))
+    }))
+}
+
+/// The candidate box at `scale` (step 2 of [`joint_reach`]): per control from the median `c`
+/// towards the quantiles `q`, `c + scale (q - c)`, intersected with `ball`.
+fn box_at(
+    spread: &[(Real, Real, Real); 3],
+    scale: Real,
+    ball: &ControlBounds,
+) -> Option<ControlBounds> {
+    let range = |&(lo, c, hi): &(Real, Real, Real)| {
+        Interval::new(c + scale * (lo - c), c + scale * (hi - c))
+    };
+    let lnk = range(&spread[0]);
+    let bounds = ControlBounds {
+        k: Interval::new(lnk.lo.exp(), lnk.hi.exp()),
+        theta: range(&spread[1]),
+        dy: range(&spread[2]),
+    };
+    intersect_bounds(&bounds, ball)
 }
 
 fn intersect_bounds(a: &ControlBounds, b: &ControlBounds) -> Option<ControlBounds> {

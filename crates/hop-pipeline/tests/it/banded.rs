@@ -106,8 +106,9 @@ fn reach_generations_take_the_checked_box_as_u() {
     let params = Params::default();
     let slip = SlipParams::default();
     let ball = low_and_slow();
+    let checked = hop_pipeline::ReachBox::Checked { tolerance: 1e-8 };
     let reach =
-        hop_pipeline::slip_reach_generations(&params, &slip, &ball, 3, 0.002, 1e-8).unwrap();
+        hop_pipeline::slip_reach_generations(&params, &slip, &ball, 3, 0.002, checked).unwrap();
     // Per band ff, bb, fb, bf; then fs, bs.
     assert_eq!(reach.len(), 3 * 4 + 2);
     let boxes = reach.iter().filter(|r| r.reach.is_some()).count();
@@ -144,8 +145,30 @@ fn reach_generations_take_the_checked_box_as_u() {
         }
     }
     for t in [f64::NAN, 0.0, -1.0] {
+        let bad = hop_pipeline::ReachBox::Checked { tolerance: t };
         let e =
-            hop_pipeline::slip_reach_generations(&params, &slip, &ball, 3, 0.002, t).unwrap_err();
+            hop_pipeline::slip_reach_generations(&params, &slip, &ball, 3, 0.002, bad).unwrap_err();
         assert!(e.to_string().contains("tolerance = "), "{e}");
+        let bad = hop_pipeline::ReachBox::Unchecked { scale: t };
+        let e =
+            hop_pipeline::slip_reach_generations(&params, &slip, &ball, 3, 0.002, bad).unwrap_err();
+        assert!(e.to_string().contains("scale = "), "{e}");
+    }
+    // Unchecked at scale 1: every generation with a checked box has one, as wide or wider.
+    let unchecked = hop_pipeline::ReachBox::Unchecked { scale: 1.0 };
+    let wide =
+        hop_pipeline::slip_reach_generations(&params, &slip, &ball, 3, 0.002, unchecked).unwrap();
+    assert_eq!(wide.len(), reach.len());
+    for (c, u) in reach.iter().zip(&wide) {
+        assert_eq!(c.kind, u.kind);
+        if let Some(cb) = &c.reach {
+            let ub = u
+                .reach
+                .as_ref()
+                .expect("an unchecked box where a checked one passed");
+            assert_eq!(ub.checked, 0);
+            assert!(ub.bounds.dy.width() >= cb.bounds.dy.width() - 1e-15);
+            assert!(ub.bounds.k.width() >= cb.bounds.k.width() - 1e-15);
+        }
     }
 }

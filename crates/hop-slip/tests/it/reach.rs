@@ -3,7 +3,9 @@
 //! are goals the SLIP deadbeat reaches; the ball's own limits are not.
 
 use hop_dynamics::{Apex, Control, ControlBounds, Interval};
-use hop_slip::{DeadbeatOptions, StepEnvelope, from_ball, joint_reach, solve};
+use hop_slip::{
+    DeadbeatOptions, StepEnvelope, from_ball, joint_reach, joint_reach_unchecked, solve,
+};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -85,6 +87,26 @@ fn the_joint_reach_box_holds_steps_it_was_not_checked_on() {
     assert!(
         ok as f64 >= 0.95 * steps as f64,
         "the SLIP reached {ok} of {steps} goals of the box {b:?}"
+    );
+    // Without the check, the SLIP hops' 10-90 % spread itself: the same test fails on it.
+    let unchecked =
+        joint_reach_unchecked(&params(), &slip(), &envelope, &ball, 1.0).expect("a box");
+    assert_eq!((unchecked.checked, unchecked.scale), (0, 1.0));
+    let u = unchecked.bounds;
+    for (inner, outer) in [(b.k, u.k), (b.theta, u.theta), (b.dy, u.dy)] {
+        assert!(
+            outer.lo <= inner.lo && inner.hi <= outer.hi,
+            "{inner:?} not in {outer:?}"
+        );
+    }
+    let (steps, ok) = reached(&envelope, &u, 60, 11);
+    assert!(
+        steps >= 40,
+        "only {steps} steps with a goal in the envelope"
+    );
+    assert!(
+        (ok as f64) < 0.95 * steps as f64,
+        "the SLIP reached {ok} of {steps} goals of the unchecked box {u:?}: the check is not needed here"
     );
     // The ball's own limits over the same envelope: most of their goals are out of reach.
     let (steps, ok) = reached(&envelope, &ball, 60, 11);
