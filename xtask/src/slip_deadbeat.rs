@@ -38,6 +38,10 @@ pub struct Args {
     /// Number of (state, goal) samples per setting (1 to 1,000,000).
     #[arg(long, default_value_t = 10_000)]
     samples: usize,
+    /// Rejection tries for a state in `D` and for a goal in `G_f` (each drawn uniformly in its
+    /// box) before a sample is skipped (1 to 1,000,000).
+    #[arg(long, default_value_t = 500)]
+    tries: usize,
     /// Seed of the sampler (ChaCha8).
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -262,10 +266,14 @@ fn measure(
             continue;
         };
         let (Some(x), Some(goal)) = (
-            p.sample_domain(model, &mut rng, 500),
-            p.sample_goal(model, &mut rng, 500),
+            p.sample_domain(model, &mut rng, args.tries),
+            p.sample_goal(model, &mut rng, args.tries),
         ) else {
-            tracing::debug!(policy = p.name(), "no sample in D or G_f after 500 tries");
+            tracing::debug!(
+                policy = p.name(),
+                tries = args.tries,
+                "no sample in D or G_f"
+            );
             m.skipped += 1;
             continue;
         };
@@ -324,6 +332,9 @@ fn measure(
 /// Points of `--scan`'s `y` scan across a domain box.
 const SCAN_POINTS: usize = 401;
 
+/// The most `--tries` per rejection sample.
+pub const MAX_TRIES: usize = 1_000_000;
+
 /// The most `--scan` pairs.
 pub const MAX_SCAN: usize = 10_000;
 
@@ -349,8 +360,8 @@ fn scan(
             continue;
         };
         let (Some(x), Some(goal), Some(b)) = (
-            p.sample_domain(model, &mut rng, 500),
-            p.sample_goal(model, &mut rng, 500),
+            p.sample_domain(model, &mut rng, args.tries),
+            p.sample_goal(model, &mut rng, args.tries),
             p.domain_box(),
         ) else {
             continue;
@@ -429,10 +440,11 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 /// The most `--samples` per setting (each keeps its residual for the figure).
 pub const MAX_SAMPLES: usize = 1_000_000;
 
-/// Every flag in its range, before any work: `--samples` from 1 to [`MAX_SAMPLES`], `--bands`
-/// from 1 to `hop_pipeline::MAX_BANDS`, `--tolerance` finite and > 0, `--shrink` finite in
-/// `(0, 1]`, `--scan` at most [`MAX_SCAN`], `--min-section` finite and > 0 (and, once the
-/// scenario is read, at most its section length: [`check_min_section`]).
+/// Every flag in its range, before any work: `--samples` from 1 to [`MAX_SAMPLES`], `--tries`
+/// from 1 to [`MAX_TRIES`], `--bands` from 1 to `hop_pipeline::MAX_BANDS`, `--tolerance` finite
+/// and > 0, `--shrink` finite in `(0, 1]`, `--reach-scale` finite in `(0, 100]`, `--scan` at
+/// most [`MAX_SCAN`], `--min-section` finite and > 0 (and, once the scenario is read, at most
+/// its section length: [`check_min_section`]).
 fn check_args(args: &Args) -> anyhow::Result<()> {
     if !(1..=MAX_SAMPLES).contains(&args.samples) {
         bail!(
@@ -463,6 +475,9 @@ fn check_args(args: &Args) -> anyhow::Result<()> {
             "--reach-scale must be finite, > 0 and <= 100, got {}",
             hop_scenario::sig(scale)
         );
+    }
+    if !(1..=MAX_TRIES).contains(&args.tries) {
+        bail!("--tries must be from 1 to {MAX_TRIES}, got {}", args.tries);
     }
     if args.scan > MAX_SCAN {
         bail!("--scan must be at most {MAX_SCAN}, got {}", args.scan);
@@ -840,6 +855,8 @@ mod tests {
                 "10000",
                 "--reach-scale",
                 "100",
+                "--tries",
+                "1000000",
             ])
             .is_ok()
         );
@@ -857,6 +874,10 @@ mod tests {
                 "--samples must be from 1 to 1000000, got 18446744073709551615",
             ),
             (&["--bands", "0"], "--bands must be from 1 to 100, got 0"),
+            (
+                &["--tries", "0"],
+                "--tries must be from 1 to 1000000, got 0",
+            ),
             (
                 &["--scan", "10001"],
                 "--scan must be at most 10000, got 10001",
