@@ -57,6 +57,17 @@ fn reached(envelope: &StepEnvelope, bounds: &ControlBounds, n: usize, seed: u64)
     (steps, ok)
 }
 
+/// The share of 60 random ball steps with controls in `bounds` (seed 11, as [`reached`]) that
+/// the SLIP reaches, at least 40 of them with a goal in the envelope.
+fn reached_share(envelope: &StepEnvelope, bounds: &ControlBounds) -> f64 {
+    let (steps, ok) = reached(envelope, bounds, 60, 11);
+    assert!(
+        steps >= 40,
+        "only {steps} steps with a goal in the envelope"
+    );
+    ok as f64 / steps as f64
+}
+
 #[test]
 fn the_joint_reach_box_holds_steps_it_was_not_checked_on() {
     let envelope = StepEnvelope {
@@ -79,14 +90,10 @@ fn the_joint_reach_box_holds_steps_it_was_not_checked_on() {
         b.dy.hi > b.dy.lo && b.k.hi > b.k.lo,
         "a box with width: {b:?}"
     );
-    let (steps, ok) = reached(&envelope, &b, 60, 11);
+    let share = reached_share(&envelope, &b);
     assert!(
-        steps >= 40,
-        "only {steps} steps with a goal in the envelope"
-    );
-    assert!(
-        ok as f64 >= 0.95 * steps as f64,
-        "the SLIP reached {ok} of {steps} goals of the box {b:?}"
+        share >= 0.95,
+        "the SLIP reached {share} of the goals of the box {b:?}"
     );
     // Without the check, the SLIP hops' 10-90 % spread itself: the same test fails on it.
     let unchecked =
@@ -99,24 +106,16 @@ fn the_joint_reach_box_holds_steps_it_was_not_checked_on() {
             "{inner:?} not in {outer:?}"
         );
     }
-    let (steps, ok) = reached(&envelope, &u, 60, 11);
+    let share = reached_share(&envelope, &u);
     assert!(
-        steps >= 40,
-        "only {steps} steps with a goal in the envelope"
-    );
-    assert!(
-        (ok as f64) < 0.95 * steps as f64,
-        "the SLIP reached {ok} of {steps} goals of the unchecked box {u:?}: the check is not needed here"
+        share < 0.95,
+        "the SLIP reached {share} of the goals of the unchecked box {u:?}: no check needed here"
     );
     // The ball's own limits over the same envelope: most of their goals are out of reach.
-    let (steps, ok) = reached(&envelope, &ball, 60, 11);
+    let share = reached_share(&envelope, &ball);
     assert!(
-        steps >= 40,
-        "only {steps} steps with a goal in the envelope"
-    );
-    assert!(
-        (ok as f64) < 0.5 * steps as f64,
-        "the SLIP reached {ok} of {steps} goals of the ball's limits"
+        share < 0.5,
+        "the SLIP reached {share} of the goals of the ball's limits"
     );
 }
 
