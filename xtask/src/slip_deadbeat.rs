@@ -21,6 +21,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::bail;
+use hop_dynamics::Apex;
 use hop_regions::{GenerationParams, Kind, Model, Policy};
 use hop_report::SliceReach;
 use hop_sim::Plant;
@@ -231,6 +232,26 @@ impl PolicySource for OnDemand<'_> {
     }
 }
 
+/// One (state, goal) pair: a policy drawn from `source` (with its generation's index), then a
+/// state of its `D` and a goal of its `G_f`, each by rejection in `tries`; `None` (a skipped
+/// sample) when any of the three fails.
+fn draw_pair(
+    source: &mut dyn PolicySource,
+    model: &Model,
+    rng: &mut ChaCha8Rng,
+    tries: usize,
+) -> Option<(usize, Policy, Apex, Apex)> {
+    let (from, p) = source.draw(model, rng)?;
+    let (Some(x), Some(goal)) = (
+        p.sample_domain(model, rng, tries),
+        p.sample_goal(model, rng, tries),
+    ) else {
+        tracing::debug!(policy = p.name(), tries, "no sample in D or G_f");
+        return None;
+    };
+    Some((from, p, x, goal))
+}
+
 fn measure(
     scenario: &hop_scenario::Scenario,
     model: &Model,
@@ -261,19 +282,7 @@ fn measure(
         Vec::new()
     };
     for _ in 0..args.samples {
-        let Some((from, p)) = source.draw(model, &mut rng) else {
-            m.skipped += 1;
-            continue;
-        };
-        let (Some(x), Some(goal)) = (
-            p.sample_domain(model, &mut rng, args.tries),
-            p.sample_goal(model, &mut rng, args.tries),
-        ) else {
-            tracing::debug!(
-                policy = p.name(),
-                tries = args.tries,
-                "no sample in D or G_f"
-            );
+        let Some((from, p, x, goal)) = draw_pair(source, model, &mut rng, args.tries) else {
             m.skipped += 1;
             continue;
         };
@@ -289,20 +298,7 @@ fn measure(
             let again =
                 hop_slip::solve_restarted(&params, slip, &x, &goal, ground, &restarts, &options);
             m.rescued += usize::from(again.residual <= args.tolerance);
-            let (iterations, evaluations) = (
-                first.iterations + again.iterations,
-                first.evaluations + again.evaluations,
-            );
-            let best = if again.residual < first.residual {
-                again
-            } else {
-                first
-            };
-            hop_slip::DeadbeatSolution {
-                iterations,
-                evaluations,
-                ..best
-            }
+            first.or_better(again)
         } else {
             first
         };
@@ -356,20 +352,17 @@ fn scan(
     let options = hop_slip::DeadbeatOptions::default();
     let mut out = Vec::with_capacity(pairs);
     for _ in 0..pairs {
-        let Some((_, p)) = source.draw(model, &mut rng) else {
+        let Some((_, p, x, goal)) = draw_pair(source, model, &mut rng, args.tries) else {
             continue;
         };
-        let (Some(x), Some(goal), Some(b)) = (
-            p.sample_domain(model, &mut rng, args.tries),
-            p.sample_goal(model, &mut rng, args.tries),
-            p.domain_box(),
-        ) else {
+        let Some(b) = p.domain_box() else {
             continue;
         };
+        let ground = p.section().height;
         let step = b.y.width() / (SCAN_POINTS - 1) as f64;
         let (mut inside, mut reached) = (0, 0);
         for i in 0..SCAN_POINTS {
-            let from = hop_dynamics::Apex::new(b.y.lo + step * i as f64, x.z, x.yd);
+            let from = Apex::new(b.y.lo + step * i as f64, x.z, x.yd);
             if !p.domain_contains(model, &from) {
                 continue;
             }
@@ -378,7 +371,6 @@ fn scan(
                 continue;
             };
             let start = hop_slip::from_ball(&params, slip, &from, &ball);
-            let ground = p.section().height;
             let sol = hop_slip::solve(&params, slip, &from, &goal, ground, &start, &options);
             reached += usize::from(sol.residual <= args.tolerance);
         }
@@ -399,11 +391,19 @@ fn print_scan(label: &str, scanned: &[SliceReach]) {
         "{label}: scan of {} (state, goal) pairs: y reached by the SLIP against the domain's slice at the state's height and speed",
         scanned.len()
     );
-    for lo in [0.0, 0.5, 1.0, 1.5, 2.0] {
-        let hi = lo + 0.5;
+    // Bands of 0.5 m/s up to the fastest state, the last one closed.
+    let fastest = scanned
+        .iter()
+        .map(|s| s.speed)
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    let bands = ((fastest / 0.5).ceil() as usize).max(1);
+    for j in 0..bands {
+        let (lo, hi) = (0.5 * j as f64, 0.5 * (j + 1) as f64);
+        let last = j + 1 == bands;
         let band: Vec<&SliceReach> = scanned
             .iter()
-            .filter(|s| s.speed >= lo && (s.speed < hi || (hi >= 2.5 && s.speed <= hi + 1e-9)))
+            .filter(|s| s.speed >= lo && (s.speed < hi || (last && s.speed <= hi)))
             .collect();
         if band.is_empty() {
             continue;
@@ -415,9 +415,10 @@ fn print_scan(label: &str, scanned: &[SliceReach]) {
         };
         let slice = sorted(|s| s.slice);
         let reached = sorted(|s| s.reached);
+        // As the figure's legend counts them.
         let full = band
             .iter()
-            .filter(|s| s.slice > 0.0 && s.reached >= 0.95 * s.slice)
+            .filter(|s| s.percent().is_some_and(|p| p >= 95.0))
             .count();
         let some = band.iter().filter(|s| s.reached > 0.0).count();
         crate::say!(

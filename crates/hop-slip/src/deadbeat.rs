@@ -72,6 +72,23 @@ pub struct DeadbeatSolution {
     pub evaluations: usize,
 }
 
+impl DeadbeatSolution {
+    /// The better of two solves of one problem: `other` where its residual is smaller, else
+    /// `self`; iterations and evaluations summed over both.
+    pub fn or_better(self, other: DeadbeatSolution) -> DeadbeatSolution {
+        let best = if other.residual < self.residual {
+            other
+        } else {
+            self
+        };
+        DeadbeatSolution {
+            iterations: self.iterations + other.iterations,
+            evaluations: self.evaluations + other.evaluations,
+            ..best
+        }
+    }
+}
+
 struct Problem<'a> {
     params: &'a Params,
     slip: &'a SlipParams,
@@ -318,28 +335,19 @@ pub fn solve_restarted(
     options: &DeadbeatOptions,
 ) -> DeadbeatSolution {
     let mut best: Option<DeadbeatSolution> = None;
-    let (mut iterations, mut evaluations) = (0, 0);
     for start in starts {
         let sol = solve(params, slip, apex, goal, ground, start, options);
-        iterations += sol.iterations;
-        evaluations += sol.evaluations;
-        if best.is_none_or(|b| sol.residual < b.residual) {
-            best = Some(sol);
-        }
-        if sol.residual <= options.tolerance {
+        let done = sol.residual <= options.tolerance;
+        best = Some(best.map_or(sol, |b| b.or_better(sol)));
+        if done {
             break;
         }
     }
-    let best = best.unwrap_or(DeadbeatSolution {
+    best.unwrap_or(DeadbeatSolution {
         control: slip.neutral(),
         apex: None,
         residual: Real::INFINITY,
         iterations: 0,
         evaluations: 0,
-    });
-    DeadbeatSolution {
-        iterations,
-        evaluations,
-        ..best
-    }
+    })
 }

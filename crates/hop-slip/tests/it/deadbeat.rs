@@ -68,6 +68,9 @@ fn restarts_over_the_limits_recover_goals_a_bad_start_misses() {
         assert!(best.residual <= one.residual, "{best:?} worse than {one:?}");
         assert!(best.evaluations >= one.evaluations);
         assert!(s.contains(&best.control));
+        let either = one.or_better(best);
+        assert_eq!(either.residual, one.residual.min(best.residual));
+        assert_eq!(either.evaluations, one.evaluations + best.evaluations);
         let none = solve_restarted(&p, &s, &apex, &h.apex, 0.0, &[], &options);
         assert!(none.apex.is_none() && none.residual.is_infinite() && none.evaluations == 0);
         single += usize::from(one.residual <= 1e-9);
